@@ -18,4 +18,5 @@ pub mod math;
 pub mod mech;
 pub mod model;
 pub mod solve;
+pub mod twin;
 pub mod units;

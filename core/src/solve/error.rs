@@ -69,6 +69,12 @@ pub enum SolveError {
         /// Steps taken.
         steps: usize,
     },
+    /// The wall-clock deadline of [`super::TransientOptions::deadline`] passed.
+    #[error("wall-clock deadline passed at t = {time} s")]
+    Deadline {
+        /// Simulation time reached, s.
+        time: f64,
+    },
     /// Options or the initial state do not fit the model.
     #[error("invalid solver input: {0}")]
     InvalidInput(String),

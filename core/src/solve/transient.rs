@@ -110,13 +110,16 @@ pub struct TransientOptions {
     pub consistent_start: bool,
     /// Rescale rotation vectors with `|psi| > pi` after every step.
     pub rescale_rotations: bool,
+    /// Wall-clock time after which the run stops with [`SolveError::Deadline`]
+    /// (checked before every step).
+    pub deadline: Option<std::time::Instant>,
 }
 
 impl Default for TransientOptions {
     /// Generalized-alpha with rho_inf 0.8 (second order) and 0.5 (first
     /// order), adaptive steps with [`AdaptiveOptions::default`], default
     /// Newton, output every step, at most 10^7 steps, consistent start,
-    /// rotation rescaling on.
+    /// rotation rescaling on, no deadline.
     fn default() -> Self {
         Self {
             second_order: SecondOrderScheme::GeneralizedAlpha { rho_inf: 0.8 },
@@ -127,6 +130,7 @@ impl Default for TransientOptions {
             max_steps: 10_000_000,
             consistent_start: true,
             rescale_rotations: true,
+            deadline: None,
         }
     }
 }
@@ -365,7 +369,9 @@ impl<'m> Transient<'m> {
                     .map(|&t| (t, false)),
             )
             .collect();
-        stops.push((t_end, false));
+        // the end of this call may itself be a breakpoint (a run advanced piecewise)
+        let end_is_break = self.breakpoints.iter().any(|&b| (b - t_end).abs() <= eps_t);
+        stops.push((t_end, end_is_break));
         stops.sort_by(|a, b| a.0.total_cmp(&b.0));
         // an output time on a breakpoint is a breakpoint
         stops.dedup_by(|later, kept| {
@@ -388,6 +394,9 @@ impl<'m> Transient<'m> {
         let mut next = State::zeros(n, t0);
         let mut stop_idx = 0;
         while self.state.t < t_end - eps_t {
+            if self.options.deadline.is_some_and(|d| std::time::Instant::now() >= d) {
+                return Err(SolveError::Deadline { time: self.state.t });
+            }
             if self.report.steps >= self.options.max_steps {
                 return Err(SolveError::TooManySteps {
                     time: self.state.t,

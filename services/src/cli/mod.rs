@@ -1,7 +1,6 @@
 //! The `hydrotwin` command line: one file per subcommand.
 
 mod damage;
-mod equilibrium;
 mod input;
 mod machine_arg;
 mod machines;

@@ -3,7 +3,10 @@
 //! other column a channel named `<what>_<unit>`; an empty cell or `NaN` is a
 //! missing sample, anything else non-numeric an error naming line and column.
 //! A bare column of numbers without header is accepted as one channel.
+//! A table with a time column is a duty cycle for a run.
 
+mod duty_cycle;
 mod table;
 
+pub use duty_cycle::DutyCycleFile;
 pub use table::{ChannelTable, TelemetryError, read_table};

@@ -1,0 +1,86 @@
+//! The static equilibrium a machine starts from, and how far a state is
+//! from satisfying the coupled residual.
+
+use crate::machine::Machine;
+use crate::solve::{NewtonOptions, SolveError, SolveReport, State, StaticOptions, linearize, solve_static};
+
+/// A static equilibrium and the work it took.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Equilibrium {
+    /// The state (rates zero).
+    pub state: State,
+    /// Newton work.
+    pub report: SolveReport,
+}
+
+/// Solves `R(u, 0, 0, t) = 0` from the machine's initial state. Loads that
+/// follow inputs are stepped through the inputs' breakpoints up to `t`.
+pub fn static_equilibrium(machine: &Machine, t: f64) -> Result<Equilibrium, SolveError> {
+    let times: Vec<f64> = machine
+        .model
+        .signals
+        .breakpoints()
+        .into_iter()
+        .filter(|&b| b > 0.0 && b < t)
+        .chain((t > 0.0).then_some(t))
+        .collect();
+    // Full Newton; the line search helps the valves of a circuit but slows
+    // the large-rotation beams of a structure, so it is used only without one.
+    let options = StaticOptions {
+        newton: NewtonOptions {
+            max_iterations: 50,
+            modified: false,
+            line_search: machine.structural_nodes.is_empty(),
+            ..NewtonOptions::default()
+        },
+        ..StaticOptions::default()
+    };
+    let solution = solve_static(&machine.model, &machine.initial, &times, &options, |_| {})?;
+    Ok(Equilibrium {
+        state: solution.state,
+        report: solution.report,
+    })
+}
+
+/// The largest scaled residual of the free unknowns at `state`: for each
+/// row `|R_i| / max_j(|S_ij| scale_j)` with `S = K + C + M` the Jacobian
+/// sum, i.e. the correction the row still asks for in units of the
+/// unknowns' scales (the measure Newton converges on, see
+/// `solve::convergence`). Rows without entries count with their raw residual.
+pub fn initial_residual_norm(machine: &Machine, state: &State) -> Result<f64, SolveError> {
+    let model = &machine.model;
+    let r = model.residual(state.t, &state.u, &state.v, &state.a);
+    let lin = linearize(model, state)?;
+    let scales: Vec<f64> = model.unknowns.specs().iter().map(|s| s.scale).collect();
+    let mut row_size = vec![0.0f64; model.len()];
+    for m in [&lin.k, &lin.c, &lin.m] {
+        let (sym, val) = m.parts();
+        let (cp, ri) = (sym.col_ptr(), sym.row_idx());
+        for j in 0..m.ncols() {
+            for k in cp[j]..cp[j + 1] {
+                let x = (val[k] * scales[j]).abs();
+                if x > row_size[ri[k]] {
+                    row_size[ri[k]] = x;
+                }
+            }
+        }
+    }
+    let worst = lin
+        .free
+        .iter()
+        .map(|&i| {
+            if row_size[i] > 0.0 {
+                r[i].abs() / row_size[i]
+            } else {
+                r[i].abs()
+            }
+        })
+        .fold(0.0, f64::max);
+    if !worst.is_finite() {
+        return Err(SolveError::NotFinite {
+            time: state.t,
+            unknown: String::from("(initial residual)"),
+        });
+    }
+    Ok(worst)
+}

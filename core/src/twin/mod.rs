@@ -1,0 +1,57 @@
+//! The run pipeline of a machine's digital twin: from a built [`Machine`]
+//! and an optional duty cycle (telemetry already parsed into channels) to
+//! time series of every quantity, sensor fits, hot-spot stresses, the
+//! deformed structure and the solver's work counters. No I/O: callers parse
+//! files and write results.
+//!
+//! ```text
+//! run(machine, duty, options, progress) -> RunOutput | RunError
+//!   1. the duty cycle replaces the scenario of every input its channels drive
+//!   2. static equilibrium at t = 0 (the initial state the run starts from)
+//!   3. implicit time integration to the end time, one row per output time
+//!      (progress is reported after each row; a wall-time limit stops the solver)
+//!   4. per row: quantities, structure positions; after the run: sensor fits,
+//!      input events
+//! ```
+//!
+//! The shape of the result:
+//!
+//! ```text
+//! RunOutput {
+//!     time_s: Vec<f64>,                         // output times, s from the start
+//!     quantities: Vec<Series>,                  // Series { name (unit suffix), values in that unit }
+//!     sensors: Vec<SensorFit>,                  // { sensor, quantity, channel, unit, rms_error, max_error, samples }
+//!     hot_spots: Vec<HotSpotSeries>,            // { name, element, curve, scf, stress_pa }
+//!     drive_modes: Vec<(String, DriveMode)>,    // input id -> Valve | Pressure | Stroke | Signal | Scenario
+//!     structure: StructureFrames,               // node names, segments, node positions per output time
+//!     events: Vec<(f64, String)>,               // from the inputs' breakpoints
+//!     report, static_newton_iterations, initial_residual_norm, wall_time_s,
+//! }
+//! ```
+//!
+//! [`Machine`]: crate::machine::Machine
+
+mod drive_mode;
+mod duty_cycle;
+mod equilibrium;
+mod error;
+mod events;
+mod options;
+mod output;
+mod run;
+mod settings;
+mod structure_frames;
+
+pub use drive_mode::{DriveMode, drive_modes};
+pub use duty_cycle::{Channel, DutyCycle};
+pub use equilibrium::{Equilibrium, initial_residual_norm, static_equilibrium};
+pub use error::RunError;
+pub use events::input_events;
+pub use options::{RunOptions, RunProgress};
+pub use output::{HotSpotSeries, RunOutput, SensorFit, Series};
+pub use run::run;
+pub use settings::transient_options;
+pub use structure_frames::{Segment, SegmentKind, StructureFrames};
+
+#[cfg(test)]
+mod tests;

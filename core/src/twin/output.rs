@@ -1,0 +1,83 @@
+//! What a run returns.
+
+use crate::solve::SolveReport;
+
+use super::drive_mode::DriveMode;
+use super::structure_frames::StructureFrames;
+
+/// A named time series, one value per output time.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Series {
+    /// Name with its unit suffix (`p_V1_bar`).
+    pub name: String,
+    /// Values in the unit of the suffix.
+    pub values: Vec<f64>,
+}
+
+/// How well a model quantity follows a measured channel over a run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SensorFit {
+    /// Sensor id.
+    pub sensor: String,
+    /// The model quantity (a [`Series`] name).
+    pub quantity: String,
+    /// The duty-cycle channel it is compared with.
+    pub channel: String,
+    /// Unit of the errors (the channel's suffix).
+    pub unit: String,
+    /// Root mean square of model minus measurement over the compared samples.
+    pub rms_error: f64,
+    /// Largest absolute difference.
+    pub max_error: f64,
+    /// Samples compared (measured samples within the run; gaps left out).
+    pub samples: usize,
+}
+
+/// The stress history of one weld hot spot, ready for `fatigue`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HotSpotSeries {
+    /// Hot-spot id.
+    pub name: String,
+    /// Element it sits on.
+    pub element: String,
+    /// S-N curve, `catalogue:class` (e.g. `iiw:FAT90`).
+    pub curve: String,
+    /// Stress concentration factor applied.
+    pub scf: f64,
+    /// Hot-spot stress per output time, Pa.
+    pub stress_pa: Vec<f64>,
+}
+
+/// Everything a run produced.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunOutput {
+    /// Output times, s from the start.
+    pub time_s: Vec<f64>,
+    /// Every quantity of the machine, in machine order.
+    pub quantities: Vec<Series>,
+    /// Fit of every sensor whose channel the duty cycle has.
+    pub sensors: Vec<SensorFit>,
+    /// Every hot spot of the machine.
+    pub hot_spots: Vec<HotSpotSeries>,
+    /// Input id -> what drove it.
+    pub drive_modes: Vec<(String, DriveMode)>,
+    /// The deformed structure per output time.
+    pub structure: StructureFrames,
+    /// Input events `(time s, text)`, in time order.
+    pub events: Vec<(f64, String)>,
+    /// Transient solver work.
+    pub report: SolveReport,
+    /// Newton iterations of the static equilibrium.
+    pub static_newton_iterations: usize,
+    /// Largest scaled residual of the initial state (see [`super::initial_residual_norm`]).
+    pub initial_residual_norm: f64,
+    /// Wall-clock time of the run, s.
+    pub wall_time_s: f64,
+}
+
+impl RunOutput {
+    /// The series of that name.
+    pub fn quantity(&self, name: &str) -> Option<&Series> {
+        self.quantities.iter().find(|s| s.name == name)
+    }
+}

@@ -1,0 +1,120 @@
+//! The run pipeline: duty cycle -> initial state -> time integration ->
+//! time series (see the module docs of [`super`]).
+
+use std::time::Instant;
+
+use crate::machine::Machine;
+use crate::solve::{State, Transient};
+
+use super::drive_mode::drive_modes;
+use super::duty_cycle::DutyCycle;
+use super::equilibrium::{initial_residual_norm, static_equilibrium};
+use super::error::RunError;
+use super::events::input_events;
+use super::options::{RunOptions, RunProgress};
+use super::output::{RunOutput, Series};
+use super::settings::{output_times, transient_options};
+use super::structure_frames::StructureFrames;
+
+/// Most output rows a run may ask for.
+const MAX_ROWS: f64 = 1e7;
+
+/// Runs the machine from its static equilibrium at t = 0 over the duty
+/// cycle (whose channels replace the scenarios of the inputs they drive)
+/// or over its own scenario; `progress` is called after every output row.
+pub fn run(
+    machine: &mut Machine,
+    duty: Option<&DutyCycle>,
+    options: &RunOptions,
+    progress: &mut dyn FnMut(&RunProgress),
+) -> Result<RunOutput, RunError> {
+    let started = Instant::now();
+    let deadline = options.wall_time_limit.map(|d| started + d);
+    let name = machine.description.name.clone();
+    let machine_error = |message: String| RunError::Machine {
+        machine: name.clone(),
+        message,
+    };
+    let initial_error = |message: String| RunError::InitialState {
+        machine: name.clone(),
+        message,
+    };
+    if let Some(d) = duty {
+        d.drive(machine, &[])?;
+    }
+    let machine: &Machine = machine;
+    let sim = &machine.description.simulation;
+    let t_end = options
+        .t_end_s
+        .or(duty.and_then(DutyCycle::end_time))
+        .or(sim.t_end_s)
+        .ok_or_else(|| {
+            machine_error("no end time: give one in the run options, a duty cycle or simulation.t_end_s".into())
+        })?;
+    if !(t_end.is_finite() && t_end > 0.0) {
+        return Err(machine_error(format!(
+            "the end time must be a positive number of seconds, got {t_end}"
+        )));
+    }
+    let dt = options.output_interval_s.unwrap_or(sim.output_interval_ms * 1e-3);
+    if !(dt.is_finite() && dt > 0.0 && t_end / dt <= MAX_ROWS) {
+        return Err(machine_error(format!(
+            "the output interval must be positive and give at most {MAX_ROWS:e} rows, got {dt} s over {t_end} s"
+        )));
+    }
+
+    let equilibrium =
+        static_equilibrium(machine, 0.0).map_err(|e| initial_error(format!("static equilibrium: {e}")))?;
+    if deadline.is_some_and(|d| Instant::now() >= d) {
+        return Err(RunError::WallTimeExceeded { t_s: 0.0 });
+    }
+    let residual_norm = initial_residual_norm(machine, &equilibrium.state)
+        .map_err(|e| initial_error(format!("residual check: {e}")))?;
+
+    let times = output_times(t_end, dt);
+    let mut solver_options = transient_options(machine, Vec::new());
+    solver_options.deadline = deadline;
+    let mut transient = Transient::new(&machine.model, &equilibrium.state, &solver_options)
+        .map_err(|e| initial_error(format!("consistent initial rates: {e}")))?;
+
+    let mut quantities: Vec<Series> = machine
+        .quantities
+        .iter()
+        .map(|q| Series {
+            name: q.name.clone(),
+            values: Vec::with_capacity(times.len()),
+        })
+        .collect();
+    let mut structure = StructureFrames::new(machine);
+    let mut record = |state: &State| {
+        for (series, value) in quantities.iter_mut().zip(machine.quantity_values(state)) {
+            series.values.push(value);
+        }
+        structure.push(machine, state);
+    };
+    record(&transient.state);
+    for &t in times.iter().skip(1) {
+        transient.run_to(t, |_| {})?;
+        record(&transient.state);
+        progress(&RunProgress {
+            t_s: t,
+            t_end_s: t_end,
+            steps: transient.report.steps,
+        });
+    }
+
+    let drive_modes = drive_modes(machine, duty);
+    Ok(RunOutput {
+        events: input_events(machine, t_end),
+        time_s: times,
+        quantities,
+        sensors: Vec::new(),
+        hot_spots: Vec::new(),
+        drive_modes,
+        structure,
+        report: transient.report,
+        static_newton_iterations: equilibrium.report.newton_iterations,
+        initial_residual_norm: residual_norm,
+        wall_time_s: started.elapsed().as_secs_f64(),
+    })
+}
