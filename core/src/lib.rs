@@ -18,5 +18,6 @@ pub mod math;
 pub mod mech;
 pub mod model;
 pub mod solve;
+pub mod stress;
 pub mod twin;
 pub mod units;

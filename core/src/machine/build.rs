@@ -11,6 +11,7 @@ use super::cylinder::{CylinderSpec, FrictionSpec};
 use super::description::MachineDescription;
 use super::fault::{Fault, Faults, MachineError};
 use super::hydraulics::{ComponentSpec, FluidSpec};
+use super::sensor::Sensor;
 use super::structure::{SectionSpec, ShapeSpec, StructuralElementSpec};
 use crate::coupled::{Cylinder, CylinderConnection, CylinderGeometry, Friction, LuGreFriction, TanhFriction};
 use crate::hyd::orifice::{OrificeLaw, RE_TRANSITION};
@@ -28,6 +29,7 @@ use crate::mech::{
 };
 use crate::model::{Element, Field, Model, Order, Prescribed, Signal, SignalId, UnknownId};
 use crate::solve::State;
+use crate::stress::HotSpot;
 use crate::units::Unit;
 
 /// An input of a built machine.
@@ -107,6 +109,10 @@ pub struct Machine {
     pub pressure_nodes: Vec<PressureNode>,
     /// Every quantity the machine can report.
     pub quantities: Vec<Quantity>,
+    /// Sensors: quantities compared with telemetry channels.
+    pub sensors: Vec<Sensor>,
+    /// Weld hot spots.
+    pub hot_spots: Vec<HotSpot>,
 }
 
 /// Display unit for an SI unit name given by an element output.
@@ -152,6 +158,19 @@ impl Machine {
         b.hydraulics();
         b.cylinders();
         b.gravity();
+        unique(
+            &mut b.faults,
+            "sensors",
+            description.sensors.iter().map(|s| s.id.as_str()),
+        );
+        unique(
+            &mut b.faults,
+            "hot_spots",
+            description.hot_spots.iter().map(|h| h.id.as_str()),
+        );
+        let hot_spots = super::hot_spot::hot_spots(&description, &b.model, &mut b.faults);
+        let quantities = quantities(&b.model, &b.pressure_nodes, &b.structural_nodes);
+        let sensors = super::sensor::sensors(&description.sensors, &quantities, &mut b.faults);
         b.faults.into_result()?;
         let Builder {
             model,
@@ -163,7 +182,6 @@ impl Machine {
         } = b;
         initial_u.resize(model.len(), 0.0);
         let initial = State::at_rest(0.0, initial_u);
-        let quantities = quantities(&model, &pressure_nodes, &structural_nodes);
         Ok(Machine {
             description,
             model,
@@ -172,6 +190,8 @@ impl Machine {
             structural_nodes,
             pressure_nodes,
             quantities,
+            sensors,
+            hot_spots,
         })
     }
 
@@ -674,6 +694,30 @@ impl Builder<'_> {
                 unknown: u,
                 tank: n.tank,
             });
+            if let Some(input) = &n.pressure_input {
+                if n.tank {
+                    self.faults
+                        .push(location.clone(), "a tank cannot also follow pressure_input");
+                }
+                let unit_ok = self
+                    .machine_inputs
+                    .iter()
+                    .find(|i| &i.id == input)
+                    .is_none_or(|i| i.unit.dimension() == crate::units::Dimension::Pressure);
+                if !unit_ok {
+                    self.faults.push(
+                        location.clone(),
+                        format!("pressure_input \"{input}\" is not in a pressure unit (bar, MPa, ...)"),
+                    );
+                }
+                if let Some(signal) = self.input(&location, "pressure_input", input) {
+                    let p_start = self.model.signals.value(signal, 0.0);
+                    self.set_initial(u, p_start);
+                    if let Err(e) = self.model.prescribe(u, Prescribed::Signal(signal)) {
+                        self.faults.push(location.clone(), e.to_string());
+                    }
+                }
+            }
             if n.tank {
                 if let Err(e) = self.model.prescribe(u, Prescribed::Constant(p0)) {
                     self.faults.push(location.clone(), e.to_string());
@@ -1154,7 +1198,7 @@ fn section_properties(
     }
 }
 
-fn shape_si(s: &ShapeSpec) -> SectionShape {
+pub(super) fn shape_si(s: &ShapeSpec) -> SectionShape {
     let m = |x: f64| x * 1e-3;
     match *s {
         ShapeSpec::SolidRectangle { width_mm, height_mm } => SectionShape::SolidRectangle {

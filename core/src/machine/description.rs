@@ -6,9 +6,11 @@ use serde::{Deserialize, Serialize};
 
 use super::cylinder::CylinderSpec;
 use super::fault::MachineError;
+use super::hot_spot::HotSpotSpec;
 use super::hydraulics::{FluidSpec, HydraulicsSpec};
 use super::input::InputSpec;
 use super::load::{Format, parse};
+use super::sensor::SensorSpec;
 use super::structure::StructureSpec;
 
 /// Time integration scheme of a run.
@@ -111,6 +113,12 @@ pub struct MachineDescription {
     /// Hydraulic cylinders between structural nodes and circuit nodes.
     #[serde(default)]
     pub cylinders: Vec<CylinderSpec>,
+    /// Sensors: model quantities compared with telemetry channels.
+    #[serde(default)]
+    pub sensors: Vec<SensorSpec>,
+    /// Weld hot spots whose stress histories are recorded.
+    #[serde(default)]
+    pub hot_spots: Vec<HotSpotSpec>,
     /// Run settings.
     #[serde(default)]
     pub simulation: SimulationSpec,

@@ -38,6 +38,10 @@ pub struct HydraulicNodeSpec {
     /// A tank: the pressure is held at `initial_pressure_bar`.
     #[serde(default)]
     pub tank: bool,
+    /// Pressure-driven node: the pressure follows this input (in a pressure
+    /// unit), e.g. a cylinder chamber driven by its measured pressure.
+    #[serde(default)]
+    pub pressure_input: Option<String>,
 }
 
 /// Second-order spool response of a valve (seed 003): saturation, transport

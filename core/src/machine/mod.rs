@@ -10,16 +10,20 @@ pub mod builtin;
 pub mod cylinder;
 mod description;
 mod fault;
+mod hot_spot;
 pub mod hydraulics;
 mod input;
 mod load;
+mod sensor;
 pub mod structure;
 
 pub use build::{Machine, MachineInput, PressureNode, Quantity, QuantitySource, StructuralNode};
 pub use description::{IntegratorSpec, MachineDescription, SimulationSpec};
 pub use fault::{Fault, Faults, MachineError};
+pub use hot_spot::HotSpotSpec;
 pub use input::{InputSpec, InterpolationSpec, ScenarioSpec};
 pub use load::Format;
+pub use sensor::{Sensor, SensorSpec};
 
 #[cfg(test)]
 mod tests;

@@ -36,9 +36,11 @@ mod duty_cycle;
 mod equilibrium;
 mod error;
 mod events;
+mod hot_spots;
 mod options;
 mod output;
 mod run;
+mod sensor_fit;
 mod settings;
 mod structure_frames;
 
@@ -47,9 +49,11 @@ pub use duty_cycle::{Channel, DutyCycle};
 pub use equilibrium::{Equilibrium, initial_residual_norm, static_equilibrium};
 pub use error::RunError;
 pub use events::input_events;
+pub use hot_spots::hot_spot_stresses;
 pub use options::{RunOptions, RunProgress};
 pub use output::{HotSpotSeries, RunOutput, SensorFit, Series};
 pub use run::run;
+pub use sensor_fit::sensor_fits;
 pub use settings::transient_options;
 pub use structure_frames::{Segment, SegmentKind, StructureFrames};
 

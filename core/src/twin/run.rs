@@ -11,8 +11,10 @@ use super::duty_cycle::DutyCycle;
 use super::equilibrium::{initial_residual_norm, static_equilibrium};
 use super::error::RunError;
 use super::events::input_events;
+use super::hot_spots::hot_spot_stresses;
 use super::options::{RunOptions, RunProgress};
-use super::output::{RunOutput, Series};
+use super::output::{HotSpotSeries, RunOutput, Series};
+use super::sensor_fit::sensor_fits;
 use super::settings::{output_times, transient_options};
 use super::structure_frames::StructureFrames;
 
@@ -40,7 +42,9 @@ pub fn run(
         message,
     };
     if let Some(d) = duty {
-        d.drive(machine, &[])?;
+        let sensor_channels: Vec<String> = machine.sensors.iter().map(|s| s.channel.clone()).collect();
+        let names: Vec<&str> = sensor_channels.iter().map(String::as_str).collect();
+        d.drive(machine, &names)?;
     }
     let machine: &Machine = machine;
     let sim = &machine.description.simulation;
@@ -85,10 +89,24 @@ pub fn run(
             values: Vec::with_capacity(times.len()),
         })
         .collect();
+    let mut hot_spots: Vec<HotSpotSeries> = machine
+        .hot_spots
+        .iter()
+        .map(|h| HotSpotSeries {
+            name: h.id.clone(),
+            element: h.element.clone(),
+            curve: h.curve.clone(),
+            scf: h.scf,
+            stress_pa: Vec::with_capacity(times.len()),
+        })
+        .collect();
     let mut structure = StructureFrames::new(machine);
     let mut record = |state: &State| {
         for (series, value) in quantities.iter_mut().zip(machine.quantity_values(state)) {
             series.values.push(value);
+        }
+        for (series, value) in hot_spots.iter_mut().zip(hot_spot_stresses(machine, state)) {
+            series.stress_pa.push(value);
         }
         structure.push(machine, state);
     };
@@ -104,14 +122,15 @@ pub fn run(
     }
 
     let drive_modes = drive_modes(machine, duty);
+    let sensors = duty.map_or_else(Vec::new, |d| sensor_fits(machine, d, &times, &quantities));
     Ok(RunOutput {
         events: input_events(machine, t_end),
-        time_s: times,
         quantities,
-        sensors: Vec::new(),
-        hot_spots: Vec::new(),
+        sensors,
+        hot_spots,
         drive_modes,
         structure,
+        time_s: times,
         report: transient.report,
         static_newton_iterations: equilibrium.report.newton_iterations,
         initial_residual_norm: residual_norm,

@@ -41,21 +41,28 @@ fn read_duty_cycle(path: &str) -> anyhow::Result<DutyCycleFile> {
     Ok(DutyCycleFile::from_table(read_table(file, path)?)?)
 }
 
+/// The CSV column of a hot spot's stress.
+fn hot_spot_column(id: &str) -> String {
+    format!("stress_hs_{id}_mpa")
+}
+
 /// Runs the command.
 pub fn run(args: &SimulateArgs) -> anyhow::Result<String> {
     let mut machine = load_machine(&args.machine)?;
     let duty = args.input.as_deref().map(read_duty_cycle).transpose()?;
+    // columns: every quantity, then every hot-spot stress (MPa)
+    let mut names: Vec<String> = machine.quantities.iter().map(|q| q.name.clone()).collect();
+    names.extend(machine.hot_spots.iter().map(|h| hot_spot_column(&h.id)));
     let columns: Vec<usize> = match &args.outputs {
-        None => (0..machine.quantities.len()).collect(),
-        Some(names) => names
+        None => (0..names.len()).collect(),
+        Some(wanted) => wanted
             .iter()
             .map(|n| {
-                machine.quantities.iter().position(|q| &q.name == n).ok_or_else(|| {
-                    let all: Vec<&str> = machine.quantities.iter().map(|q| q.name.as_str()).collect();
+                names.iter().position(|q| q == n).ok_or_else(|| {
                     anyhow!(
                         "--outputs: machine {} has no output {n} (outputs: {})",
                         machine.description.name,
-                        all.join(", ")
+                        names.join(", ")
                     )
                 })
             })
@@ -77,14 +84,20 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<String> {
         std::fs::File::create(&args.out).with_context(|| format!("{}: cannot create", args.out))?,
     );
     let header: Vec<&str> = std::iter::once("time_s")
-        .chain(columns.iter().map(|&c| output.quantities[c].name.as_str()))
+        .chain(columns.iter().map(|&c| names[c].as_str()))
         .collect();
     writeln!(out, "{}", header.join(","))?;
+    let nq = output.quantities.len();
     for (row, t) in output.time_s.iter().enumerate() {
         let mut line = format!("{t}");
         for &c in &columns {
+            let value = if c < nq {
+                output.quantities[c].values[row]
+            } else {
+                output.hot_spots[c - nq].stress_pa[row] * 1e-6
+            };
             line.push(',');
-            line.push_str(&output.quantities[c].values[row].to_string());
+            line.push_str(&value.to_string());
         }
         writeln!(out, "{line}")?;
     }
@@ -107,6 +120,18 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<String> {
         "static_newton_iterations": output.static_newton_iterations,
         "initial_residual_norm": output.initial_residual_norm,
         "rows": output.time_s.len(),
+        "sensors": output.sensors.iter().map(|f| json!({
+            "sensor": f.sensor,
+            "quantity": f.quantity,
+            "channel": f.channel,
+            "unit": f.unit,
+            "rms_error": f.rms_error,
+            "max_error": f.max_error,
+            "samples": f.samples,
+        })).collect::<Vec<_>>(),
+        "drive_modes": output.drive_modes.iter().map(|(id, m)| (id.clone(), json!(format!("{m:?}").to_lowercase())))
+            .collect::<serde_json::Map<_, _>>(),
+        "events": output.events.iter().map(|(t, e)| json!({"time_s": t, "event": e})).collect::<Vec<_>>(),
         "out": args.out,
     }))?)
 }
