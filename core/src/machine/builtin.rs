@@ -17,11 +17,28 @@ pub struct Builtin {
 }
 
 /// All built-in machines.
-pub const BUILTINS: &[Builtin] = &[Builtin {
-    name: "fig17-circuit",
-    summary: "seed 000 Figure 17 hydraulic circuit: pump, relief valve, 4/3 valve, four lines, cylinder chambers as volumes",
-    text: include_str!("../../machines/fig17-circuit.toml"),
-}];
+pub const BUILTINS: &[Builtin] = &[
+    Builtin {
+        name: "fig17-circuit",
+        summary: "seed 000 Figure 17 hydraulic circuit: pump, relief valve, 4/3 valve, four lines, cylinder chambers as volumes",
+        text: include_str!("../../machines/fig17-circuit.toml"),
+    },
+    Builtin {
+        name: "cmm-lift",
+        summary: "seed 000 ch. 3 CMM lift: lift and tilt arm beams, 9000 kg cassette, hydraulic lift cylinder on the Figure 17 circuit",
+        text: include_str!("../../machines/cmm-lift.toml"),
+    },
+    Builtin {
+        name: "cmm-lift-rod-linear",
+        summary: "cmm-lift with the lift cylinder as a length-controlled rod, simulation case 1, linear length function",
+        text: include_str!("../../machines/cmm-lift-rod-linear.toml"),
+    },
+    Builtin {
+        name: "cmm-lift-rod-hermite",
+        summary: "cmm-lift with the lift cylinder as a length-controlled rod, simulation case 1, Hermite length function",
+        text: include_str!("../../machines/cmm-lift-rod-hermite.toml"),
+    },
+];
 
 /// The built-in machine of that name.
 pub fn find(name: &str) -> Option<&'static Builtin> {

@@ -46,8 +46,9 @@ pub fn static_equilibrium(machine: &Machine, t: f64) -> Result<Equilibrium, Solv
 /// row `|R_i| / max_j(|S_ij| scale_j)` with `S = K + C + M` the Jacobian
 /// sum, i.e. the correction the row still asks for in units of the
 /// unknowns' scales (the measure Newton converges on, see
-/// `solve::convergence`). Rows without entries count with their raw residual.
-pub fn initial_residual_norm(machine: &Machine, state: &State) -> Result<f64, SolveError> {
+/// `solve::convergence`), and the unknown of that row. Rows without entries
+/// count with their raw residual.
+pub fn initial_residual(machine: &Machine, state: &State) -> Result<(f64, String), SolveError> {
     let model = &machine.model;
     let r = model.residual(state.t, &state.u, &state.v, &state.a);
     let lin = linearize(model, state)?;
@@ -65,22 +66,27 @@ pub fn initial_residual_norm(machine: &Machine, state: &State) -> Result<f64, So
             }
         }
     }
-    let worst = lin
-        .free
-        .iter()
-        .map(|&i| {
-            if row_size[i] > 0.0 {
-                r[i].abs() / row_size[i]
-            } else {
-                r[i].abs()
-            }
-        })
-        .fold(0.0, f64::max);
-    if !worst.is_finite() {
-        return Err(SolveError::NotFinite {
-            time: state.t,
-            unknown: String::from("(initial residual)"),
-        });
+    let mut worst = (0.0, usize::MAX);
+    for &i in &lin.free {
+        let x = if row_size[i] > 0.0 {
+            r[i].abs() / row_size[i]
+        } else {
+            r[i].abs()
+        };
+        if !x.is_finite() {
+            return Err(SolveError::NotFinite {
+                time: state.t,
+                unknown: model.unknowns.specs()[i].name.clone(),
+            });
+        }
+        if x > worst.0 || worst.1 == usize::MAX {
+            worst = (x, i);
+        }
     }
-    Ok(worst)
+    let name = model
+        .unknowns
+        .specs()
+        .get(worst.1)
+        .map_or_else(String::new, |s| s.name.clone());
+    Ok((worst.0, name))
 }

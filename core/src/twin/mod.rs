@@ -7,7 +7,8 @@
 //! ```text
 //! run(machine, duty, options, progress) -> RunOutput | RunError
 //!   1. the duty cycle replaces the scenario of every input its channels drive
-//!   2. static equilibrium at t = 0 (the initial state the run starts from)
+//!   2. the consistent initial state at t = 0 (see [`initial_state`]: statics with
+//!      cylinders as rods, chamber pressures, hydraulic steady state, residual check)
 //!   3. implicit time integration to the end time, one row per output time
 //!      (progress is reported after each row; a wall-time limit stops the solver)
 //!   4. per row: quantities, structure positions; after the run: sensor fits,
@@ -37,6 +38,7 @@ mod equilibrium;
 mod error;
 mod events;
 mod hot_spots;
+mod initial_state;
 mod options;
 mod output;
 mod run;
@@ -46,10 +48,11 @@ mod structure_frames;
 
 pub use drive_mode::{DriveMode, drive_modes};
 pub use duty_cycle::{Channel, DutyCycle};
-pub use equilibrium::{Equilibrium, initial_residual_norm, static_equilibrium};
+pub use equilibrium::{Equilibrium, initial_residual, static_equilibrium};
 pub use error::RunError;
 pub use events::input_events;
 pub use hot_spots::hot_spot_stresses;
+pub use initial_state::{INITIAL_RESIDUAL_LIMIT, InitialState, InitialStateError, initial_state};
 pub use options::{RunOptions, RunProgress};
 pub use output::{HotSpotSeries, RunOutput, SensorFit, Series};
 pub use run::run;

@@ -8,10 +8,10 @@ use crate::solve::{State, Transient};
 
 use super::drive_mode::drive_modes;
 use super::duty_cycle::DutyCycle;
-use super::equilibrium::{initial_residual_norm, static_equilibrium};
 use super::error::RunError;
 use super::events::input_events;
 use super::hot_spots::hot_spot_stresses;
+use super::initial_state::initial_state;
 use super::options::{RunOptions, RunProgress};
 use super::output::{HotSpotSeries, RunOutput, Series};
 use super::sensor_fit::sensor_fits;
@@ -67,18 +67,15 @@ pub fn run(
         )));
     }
 
-    let equilibrium =
-        static_equilibrium(machine, 0.0).map_err(|e| initial_error(format!("static equilibrium: {e}")))?;
+    let start = initial_state(machine).map_err(|e| initial_error(e.0))?;
     if deadline.is_some_and(|d| Instant::now() >= d) {
         return Err(RunError::WallTimeExceeded { t_s: 0.0 });
     }
-    let residual_norm = initial_residual_norm(machine, &equilibrium.state)
-        .map_err(|e| initial_error(format!("residual check: {e}")))?;
 
     let times = output_times(t_end, dt);
     let mut solver_options = transient_options(machine, Vec::new());
     solver_options.deadline = deadline;
-    let mut transient = Transient::new(&machine.model, &equilibrium.state, &solver_options)
+    let mut transient = Transient::new(&machine.model, &start.state, &solver_options)
         .map_err(|e| initial_error(format!("consistent initial rates: {e}")))?;
 
     let mut quantities: Vec<Series> = machine
@@ -132,8 +129,8 @@ pub fn run(
         structure,
         time_s: times,
         report: transient.report,
-        static_newton_iterations: equilibrium.report.newton_iterations,
-        initial_residual_norm: residual_norm,
+        static_newton_iterations: start.newton_iterations,
+        initial_residual_norm: start.residual_norm,
         wall_time_s: started.elapsed().as_secs_f64(),
     })
 }

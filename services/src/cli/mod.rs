@@ -1,6 +1,7 @@
 //! The `hydrotwin` command line: one file per subcommand.
 
 mod damage;
+mod equilibrium;
 mod input;
 mod machine_arg;
 mod machines;

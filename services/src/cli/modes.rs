@@ -5,9 +5,9 @@
 use anyhow::Context;
 use clap::Args;
 use hydrotwin_core::solve::modes::linearized_modes;
-use hydrotwin_core::twin::static_equilibrium;
 use serde_json::json;
 
+use super::equilibrium::equilibrium;
 use super::machine_arg::load_machine;
 
 /// Arguments of `hydrotwin modes`.
@@ -27,9 +27,7 @@ pub struct ModesArgs {
 /// Runs the command.
 pub fn run(args: &ModesArgs) -> anyhow::Result<String> {
     let machine = load_machine(&args.machine)?;
-    let state = static_equilibrium(&machine, args.time)
-        .with_context(|| format!("static equilibrium of machine {}", machine.description.name))?
-        .state;
+    let (state, _) = equilibrium(&machine, args.time)?;
     let modes = linearized_modes(&machine.model, state.t, &state.u, &state.v, &state.a)
         .with_context(|| format!("modes of machine {}", machine.description.name))?;
     let list: Vec<_> = modes

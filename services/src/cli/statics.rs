@@ -2,11 +2,10 @@
 //! position and rotation vector of every node, the outputs (stress
 //! resultants, forces, flows) of every element, every pressure.
 
-use anyhow::Context;
 use clap::Args;
-use hydrotwin_core::twin::static_equilibrium;
 use serde_json::{Map, Value, json};
 
+use super::equilibrium::equilibrium;
 use super::machine_arg::load_machine;
 
 /// Arguments of `hydrotwin statics`.
@@ -24,9 +23,7 @@ pub struct StaticsArgs {
 /// Runs the command.
 pub fn run(args: &StaticsArgs) -> anyhow::Result<String> {
     let machine = load_machine(&args.machine)?;
-    let eq = static_equilibrium(&machine, args.time)
-        .with_context(|| format!("static equilibrium of machine {}", machine.description.name))?;
-    let (state, report) = (eq.state, eq.report);
+    let (state, newton_iterations) = equilibrium(&machine, args.time)?;
     let nodes: Vec<Value> = machine
         .structural_nodes
         .iter()
@@ -65,7 +62,7 @@ pub fn run(args: &StaticsArgs) -> anyhow::Result<String> {
         "nodes": nodes,
         "elements": elements,
         "pressures_bar": pressures,
-        "newton_iterations": report.newton_iterations,
+        "newton_iterations": newton_iterations,
     });
     Ok(serde_json::to_string_pretty(&out)?)
 }
