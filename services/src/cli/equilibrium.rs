@@ -1,33 +1,20 @@
-//! The static equilibrium a machine starts from (shared by `statics`,
-//! `modes` and `simulate`).
+//! The equilibrium `statics` and `modes` work at: the machine's consistent
+//! initial state at t = 0 (cylinders as rods, chamber pressures from their
+//! forces, hydraulic steady state), the static equilibrium stepped through
+//! the inputs' breakpoints at a later time.
 
-use anyhow::Context;
+use anyhow::{Context, anyhow};
 use hydrotwin_core::machine::Machine;
-use hydrotwin_core::solve::{NewtonOptions, SolveReport, State, StaticOptions, solve_static};
+use hydrotwin_core::solve::State;
+use hydrotwin_core::twin::{initial_state, static_equilibrium};
 
-/// Solves `R(u, 0, 0, t) = 0` from the machine's initial state. Loads that
-/// follow inputs are stepped through the inputs' breakpoints up to `t`.
-pub fn equilibrium(machine: &Machine, t: f64) -> anyhow::Result<(State, SolveReport)> {
-    let times: Vec<f64> = machine
-        .model
-        .signals
-        .breakpoints()
-        .into_iter()
-        .filter(|&b| b > 0.0 && b < t)
-        .chain((t > 0.0).then_some(t))
-        .collect();
-    // Full Newton; the line search helps the valves of a circuit but slows
-    // the large-rotation beams of a structure, so it is used only without one.
-    let options = StaticOptions {
-        newton: NewtonOptions {
-            max_iterations: 50,
-            modified: false,
-            line_search: machine.structural_nodes.is_empty(),
-            ..NewtonOptions::default()
-        },
-        ..StaticOptions::default()
-    };
-    let solution = solve_static(&machine.model, &machine.initial, &times, &options, |_| {})
-        .with_context(|| format!("static equilibrium of machine {}", machine.description.name))?;
-    Ok((solution.state, solution.report))
+/// The state and the Newton iterations it took.
+pub fn equilibrium(machine: &Machine, time: f64) -> anyhow::Result<(State, usize)> {
+    let name = &machine.description.name;
+    if time == 0.0 {
+        let s = initial_state(machine).map_err(|e| anyhow!("initial state of machine {name}: {}", e.0))?;
+        return Ok((s.state, s.newton_iterations));
+    }
+    let eq = static_equilibrium(machine, time).with_context(|| format!("static equilibrium of machine {name}"))?;
+    Ok((eq.state, eq.report.newton_iterations))
 }

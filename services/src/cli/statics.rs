@@ -23,7 +23,7 @@ pub struct StaticsArgs {
 /// Runs the command.
 pub fn run(args: &StaticsArgs) -> anyhow::Result<String> {
     let machine = load_machine(&args.machine)?;
-    let (state, report) = equilibrium(&machine, args.time)?;
+    let (state, newton_iterations) = equilibrium(&machine, args.time)?;
     let nodes: Vec<Value> = machine
         .structural_nodes
         .iter()
@@ -62,7 +62,7 @@ pub fn run(args: &StaticsArgs) -> anyhow::Result<String> {
         "nodes": nodes,
         "elements": elements,
         "pressures_bar": pressures,
-        "newton_iterations": report.newton_iterations,
+        "newton_iterations": newton_iterations,
     });
     Ok(serde_json::to_string_pretty(&out)?)
 }
