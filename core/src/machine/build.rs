@@ -806,13 +806,22 @@ impl Builder<'_> {
             dead_volume_b: Unit::Litre.to_si(c.dead_volume_b_l),
             length_at_zero_stroke: (rod.position - cap.position).norm() - reference_stroke,
         };
-        let bristle = match friction {
-            Friction::LuGre(_) => Some(self.model.unknowns.add(
-                format!("{}.z", c.id),
-                Order::First,
-                Field::Internal,
-                1e-5,
-            )),
+        // the bristle deflection's natural size is its largest steady value
+        // F_S / k0 (the deflection that carries the static friction)
+        let bristle = match &friction {
+            Friction::LuGre(l) => {
+                let z_static = l.static_force / l.bristle_stiffness;
+                let scale = if z_static.is_finite() && z_static > 0.0 {
+                    z_static
+                } else {
+                    1e-5
+                };
+                Some(
+                    self.model
+                        .unknowns
+                        .add(format!("{}.z", c.id), Order::First, Field::Internal, scale),
+                )
+            }
             _ => None,
         };
         let connection = CylinderConnection {

@@ -166,10 +166,39 @@ impl Signal {
     }
 
     /// Times where the signal or its slope jumps: the integrator lands on them.
+    /// A linear table's point between two segments of the same slope (and a
+    /// step table's point that repeats the value) is not one: sampled
+    /// telemetry on a straight or flat stretch does not cut the steps.
+    /// Smoothstep tables break at every point (the curvature jumps).
     pub fn breakpoints(&self) -> Vec<f64> {
         match self {
             Signal::Constant { .. } => Vec::new(),
-            Signal::Table { times, .. } => times.clone(),
+            Signal::Table {
+                times,
+                values,
+                interpolation,
+            } => {
+                let n = times.len();
+                // slope of segment k (k = 0 before the table, n after it: held ends)
+                let slope = |k: usize| {
+                    if k == 0 || k >= n {
+                        0.0
+                    } else {
+                        (values[k] - values[k - 1]) / (times[k] - times[k - 1])
+                    }
+                };
+                (0..n)
+                    .filter(|&i| match interpolation {
+                        Interpolation::Smoothstep => true,
+                        Interpolation::Step => i == 0 || values[i] != values[i - 1],
+                        Interpolation::Linear => {
+                            let (before, after) = (slope(i), slope(i + 1));
+                            (after - before).abs() > 1e-12 * (before.abs() + after.abs())
+                        }
+                    })
+                    .map(|i| times[i])
+                    .collect()
+            }
         }
     }
 }
@@ -244,6 +273,20 @@ impl Signals {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A sampled ramp (flat, rising, flat) breaks only where its slope
+    /// changes; a step table where its value changes; smoothstep at every point.
+    #[test]
+    fn breakpoints_are_the_slope_jumps() {
+        let t = vec![0.0, 0.1, 0.2, 0.3, 0.4, 0.5];
+        let y = vec![0.0, 0.0, 1.0, 2.0, 2.0, 2.0];
+        let linear = Signal::table(t.clone(), y.clone(), Interpolation::Linear).unwrap();
+        assert_eq!(linear.breakpoints(), vec![0.1, 0.3]);
+        let step = Signal::table(t.clone(), y.clone(), Interpolation::Step).unwrap();
+        assert_eq!(step.breakpoints(), vec![0.0, 0.2, 0.3]);
+        let smooth = Signal::table(t.clone(), y, Interpolation::Smoothstep).unwrap();
+        assert_eq!(smooth.breakpoints(), t);
+    }
 
     #[test]
     fn smoothstep_ramp_has_zero_slope_at_ends_and_half_value_at_middle() {

@@ -1,10 +1,17 @@
 //! The transient solver settings a machine's `[simulation]` section asks for.
 
 use crate::machine::{IntegratorSpec, Machine};
-use crate::solve::{AdaptiveOptions, FirstOrderScheme, Output, SecondOrderScheme, StepControl, TransientOptions};
+use crate::solve::{
+    AdaptiveOptions, FirstOrderScheme, NewtonOptions, Output, SecondOrderScheme, StepControl, Tolerances,
+    TransientOptions,
+};
 
 /// Scheme, tolerance and largest step from the machine file; output at the
-/// given times.
+/// given times. Newton stops when its corrections are a tenth of the local
+/// error tolerance (increments `0.1 rtol`, scaled residuals `0.01 rtol`, in
+/// units of the unknowns' scales): iterating further cannot make the step
+/// more accurate than its truncation error (Hairer & Wanner, Solving ODEs
+/// II, IV.8, the factor kappa = 0.1).
 pub fn transient_options(machine: &Machine, output_times: Vec<f64>) -> TransientOptions {
     let sim = &machine.description.simulation;
     let (second_order, first_order) = match sim.integrator {
@@ -28,6 +35,10 @@ pub fn transient_options(machine: &Machine, output_times: Vec<f64>) -> Transient
             ..AdaptiveOptions::default()
         }),
         output: Output::Times(output_times),
+        newton: NewtonOptions {
+            tolerances: Tolerances::uniform(0.01 * sim.rtol, 0.1 * sim.rtol, Tolerances::default().energy),
+            ..NewtonOptions::default()
+        },
         ..TransientOptions::default()
     }
 }
