@@ -135,3 +135,19 @@ fn friction_stays_below_the_static_level_and_follows_the_stribeck_curve() {
         "mean friction {mean_f} N, mean Stribeck level {mean_s} N"
     );
 }
+
+/// Ch. 3.4.2, simulation case 2: with the length function taken from the
+/// hydraulic run (Hermite ramp-in joined to the linear part), the rod ends
+/// the open phase where the hydraulic cylinder does (within 5% of its
+/// 4.2 mm at 2.0 s) and, unlike case 1, no further than it.
+#[test]
+fn case2_combined_rod_follows_the_hydraulic_cylinder() {
+    let out = hydraulic();
+    let cylinder = at(out, "lift-cylinder_stroke_mm", 2.0) - at(out, "lift-cylinder_stroke_mm", 0.0);
+    let rod = run_builtin("cmm-lift-rod-combined");
+    let change = at(&rod, "lift-cylinder_length_mm", 2.0) - at(&rod, "lift-cylinder_length_mm", 0.0);
+    assert!(
+        (change / cylinder - 1.0).abs() < 0.05,
+        "rod {change} mm, cylinder {cylinder} mm"
+    );
+}

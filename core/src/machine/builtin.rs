@@ -38,6 +38,11 @@ pub const BUILTINS: &[Builtin] = &[
         summary: "cmm-lift with the lift cylinder as a length-controlled rod, simulation case 1, Hermite length function",
         text: include_str!("../../machines/cmm-lift-rod-hermite.toml"),
     },
+    Builtin {
+        name: "cmm-lift-rod-combined",
+        summary: "cmm-lift with the lift cylinder as a length-controlled rod, simulation case 2, Hermite ramp-in joined to a linear length function",
+        text: include_str!("../../machines/cmm-lift-rod-combined.toml"),
+    },
 ];
 
 /// The built-in machine of that name.
