@@ -615,12 +615,29 @@ impl Builder<'_> {
         if self.gravity_points.is_empty() {
             return;
         }
+        // one gravity element per node: each stays a small dense block
+        // (one element over every mass point would couple all nodes in one
+        // local matrix that every evaluation clears and scatters)
         let points = std::mem::take(&mut self.gravity_points);
-        let gravity = Gravity::new("gravity", g, None, &points).map_err(|e| e.to_string());
-        self.add(
-            "structure.gravity_m_s2",
-            gravity.map(|x| Box::new(x) as Box<dyn Element>),
-        );
+        let mut groups: Vec<(UnknownId, Vec<GravityPoint>)> = Vec::new();
+        for p in points {
+            match groups.iter_mut().find(|(id, _)| *id == p.translation[0]) {
+                Some((_, list)) => list.push(p),
+                None => groups.push((p.translation[0], vec![p])),
+            }
+        }
+        for (first, list) in groups {
+            let node = self
+                .structural_nodes
+                .iter()
+                .find(|n| n.dofs.translation[0] == first)
+                .map_or_else(|| format!("{}", first.0), |n| n.id.clone());
+            let gravity = Gravity::new(format!("gravity.{node}"), g, None, &list).map_err(|e| e.to_string());
+            self.add(
+                "structure.gravity_m_s2",
+                gravity.map(|x| Box::new(x) as Box<dyn Element>),
+            );
+        }
     }
 
     // --------------------------------------------------------------- hydraulics
