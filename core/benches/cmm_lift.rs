@@ -51,6 +51,9 @@ fn cmm_lift(c: &mut Criterion) {
     g.bench_function("baseline_one_assembly", |b| {
         b.iter(|| asm.assemble(black_box(&m.model), 0.1, &u, &v, &a, Some(&coeffs)))
     });
+    g.bench_function("one_residual_assembly", |b| {
+        b.iter(|| asm.assemble(black_box(&m.model), 0.1, &u, &v, &a, None))
+    });
     g.finish();
 }
 

@@ -9,7 +9,7 @@ use hydrotwin_core::mech::{
     BeamOrientation, Gravity, GravityPoint, Hinge, LengthControlledRod, MomentKind, NodalLoad, NodeDofs, OffsetBeam,
     PointMass, ReissnerBeam, SectionProperties, TranslationalSpring, add_node,
 };
-use hydrotwin_core::model::jacobian_check::{JacobianCheck, StateBox, check_at, check_jacobians};
+use hydrotwin_core::model::jacobian_check::{JacobianCheck, StateBox, check_at, check_jacobians, check_residual_only};
 use hydrotwin_core::model::{Element, Interpolation, Model, Signal, Signals};
 use nalgebra::{Matrix3, Vector3};
 
@@ -60,6 +60,7 @@ fn check(element: &dyn Element, signals: &Signals, ranges: &StateBox, t: f64) {
     };
     let report = check_jacobians(element, signals, ranges, &cfg).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(report.samples, 10);
+    check_residual_only(element, signals, ranges, &cfg).unwrap_or_else(|e| panic!("{e}"));
     // near zero rotation: the series branch of the SO(3) coefficients
     let n = element.unknowns().len();
     let u: Vec<f64> = (0..n).map(|k| 1e-4 * ((k as f64) * 0.7).sin()).collect();

@@ -431,6 +431,26 @@ impl Element for Cylinder {
         }
     }
 
+    fn evaluate_residual(&self, _ctx: &EvalContext, s: &LocalState, out: &mut LocalContribution) {
+        let t = self.terms(s);
+        let n = t.axis.n;
+        let f = t.state.force;
+        let (aa, ab) = (self.geometry.area_a(), self.geometry.area_b());
+        for &(rb, sr) in &[(ROD, 1.0), (CAP, -1.0)] {
+            let sr = -sr;
+            for i in 0..3 {
+                out.residual[rb + i] += sr * f * n[i];
+            }
+        }
+        let (vpa, vpb) = (s.v[PA], s.v[PB]);
+        let (q_out_a, q_out_b, _) = self.leakage.flows(s.u[PA], s.u[PB]);
+        out.residual[PA] += t.cap_a * vpa + aa * t.state.velocity + q_out_a;
+        out.residual[PB] += t.cap_b * vpb - ab * t.state.velocity + q_out_b;
+        if let Some(b) = t.bristle {
+            out.residual[Z] += s.v[Z] - b.rate;
+        }
+    }
+
     fn output_specs(&self) -> Vec<OutputSpec> {
         [
             ("stroke", "m"),

@@ -212,6 +212,14 @@ impl Element for DirectionalValve {
         let cmd = self.p.spool.command(ctx, self.signal);
         self.p.spool.add_rows(cmd, X, V, s, out);
     }
+    fn evaluate_residual(&self, ctx: &EvalContext, s: &LocalState, out: &mut LocalContribution) {
+        self.paths(s, |_, i, j, q, _, _, _| {
+            out.residual[i] += q;
+            out.residual[j] -= q;
+        });
+        let cmd = self.p.spool.command(ctx, self.signal);
+        self.p.spool.add_residual_rows(cmd, X, V, s, out);
+    }
     fn output_specs(&self) -> Vec<OutputSpec> {
         ["flow_pa", "flow_bt", "flow_pb", "flow_at", "flow_pt"]
             .into_iter()

@@ -509,6 +509,14 @@ impl Element for TransmissionLine {
             out.c[(i, j)] += x;
         }
     }
+    fn evaluate_residual(&self, _ctx: &EvalContext, s: &LocalState, out: &mut LocalContribution) {
+        for &(i, j, x) in &self.k_nz {
+            out.residual[i] += x * s.u[j];
+        }
+        for &(i, j, x) in &self.c_nz {
+            out.residual[i] += x * s.v[j];
+        }
+    }
     fn output_specs(&self) -> Vec<OutputSpec> {
         vec![OutputSpec::new("flow_a", "m3/s"), OutputSpec::new("flow_b", "m3/s")]
     }

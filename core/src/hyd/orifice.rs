@@ -275,6 +275,11 @@ impl Element for Orifice {
             out.k[(1, 2)] -= dqa * da;
         }
     }
+    fn evaluate_residual(&self, ctx: &EvalContext, s: &LocalState, out: &mut LocalContribution) {
+        let q = self.flow(ctx, s);
+        out.residual[0] += q;
+        out.residual[1] -= q;
+    }
     fn output_specs(&self) -> Vec<OutputSpec> {
         vec![OutputSpec::new("flow", "m3/s")]
     }

@@ -178,6 +178,21 @@ impl Element for ReliefValve {
         out.k[(3, 0)] += kinv * (-p.area_inlet + g * a);
         out.k[(3, 1)] += kinv * (p.area_outlet - g * a);
     }
+    fn evaluate_residual(&self, _ctx: &EvalContext, s: &LocalState, out: &mut LocalContribution) {
+        let p = &self.p;
+        let (p1, p2, x, v) = (s.u[0], s.u[1], s.u[2], s.u[3]);
+        let dp = p1 - p2;
+        let (a, _) = p.area(x);
+        let q = p.law.flow(dp, a).0;
+        out.residual[0] += q;
+        out.residual[1] -= q;
+        out.residual[2] += s.v[2] - v;
+        let g = 2.0 * p.law.cd * JET_ANGLE.cos();
+        let f_flow = g * a * dp;
+        let kinv = 1.0 / p.spring;
+        out.residual[3] +=
+            kinv * (p.mass * s.v[3] + p.damping * v + p.spring * x - p1 * p.area_inlet + p2 * p.area_outlet + f_flow);
+    }
     fn output_specs(&self) -> Vec<OutputSpec> {
         vec![OutputSpec::new("flow", "m3/s"), OutputSpec::new("spool", "m")]
     }

@@ -52,6 +52,14 @@ impl SpoolResponse {
     }
 
     /// Adds the two spool rows at local indices `ix` (position) and `iv` (velocity).
+    /// The residual of [`Self::add_rows`] alone.
+    pub fn add_residual_rows(&self, cmd: f64, ix: usize, iv: usize, s: &LocalState, out: &mut LocalContribution) {
+        let (x, v) = (s.u[ix], s.u[iv]);
+        out.residual[ix] += s.v[ix] - v;
+        let w2 = self.omega * self.omega;
+        out.residual[iv] += (s.v[iv] + 2.0 * self.zeta * self.omega * v) / w2 + x - cmd;
+    }
+
     pub fn add_rows(&self, cmd: f64, ix: usize, iv: usize, s: &LocalState, out: &mut LocalContribution) {
         let (x, v) = (s.u[ix], s.u[iv]);
         out.residual[ix] += s.v[ix] - v;

@@ -208,7 +208,18 @@ impl BeamCore {
         trans + rot
     }
 
+    /// Residual and Jacobians at a local state.
     pub(crate) fn evaluate(&self, u: &[f64], v: &[f64], a: &[f64]) -> BeamLocal {
+        self.evaluate_parts(u, v, a, true)
+    }
+
+    /// The residual alone (`k` and `c` left zero): the same operations on
+    /// the residual as [`Self::evaluate`], without the tangent products.
+    pub(crate) fn evaluate_residual(&self, u: &[f64], v: &[f64], a: &[f64]) -> BeamLocal {
+        self.evaluate_parts(u, v, a, false)
+    }
+
+    fn evaluate_parts(&self, u: &[f64], v: &[f64], a: &[f64], jacobians: bool) -> BeamLocal {
         let l = self.length;
         let (_, unwrap) = unwrap_node2(u);
         let Strains {
@@ -224,36 +235,12 @@ impl BeamCore {
         let m = self.d_kappa * kappa;
         let tt = t.transpose();
         let c1p = rot.c1(&psip);
-        let c2m = rot.c2(&m);
-        let sn = skew(&n);
-        let sy = skew(&y);
 
         let mut g = SVector::<f64, 9>::zeros();
         g.fixed_rows_mut::<3>(0).copy_from(&(r * n));
         g.fixed_rows_mut::<3>(3)
             .copy_from(&(tt * n.cross(&y) + c1p.transpose() * m));
         g.fixed_rows_mut::<3>(6).copy_from(&(tt * m));
-
-        let mut b_gamma = SMatrix::<f64, 3, 9>::zeros();
-        b_gamma.fixed_view_mut::<3, 3>(0, 0).copy_from(&r.transpose());
-        b_gamma.fixed_view_mut::<3, 3>(0, 3).copy_from(&(sy * t));
-        let mut b_kappa = SMatrix::<f64, 3, 9>::zeros();
-        b_kappa.fixed_view_mut::<3, 3>(0, 3).copy_from(&c1p);
-        b_kappa.fixed_view_mut::<3, 3>(0, 6).copy_from(&t);
-        let mut h: M9 = b_gamma.transpose() * self.d_gamma * b_gamma + b_kappa.transpose() * self.d_kappa * b_kappa;
-        let g_xpsi = -(r * sn * t);
-        let g_psipsi = rot.c2(&n.cross(&y)) + tt * sn * sy * t + rot.c3(&m, &psip);
-        {
-            let mut add = |i: usize, j: usize, blk: &Matrix3<f64>| {
-                let mut view = h.fixed_view_mut::<3, 3>(i, j);
-                view += blk;
-            };
-            add(0, 3, &g_xpsi);
-            add(3, 0, &g_xpsi.transpose());
-            add(3, 3, &g_psipsi);
-            add(3, 6, &c2m.transpose());
-            add(6, 3, &c2m);
-        }
 
         let mut q = M9x12::zeros();
         let i3 = Matrix3::<f64>::identity();
@@ -267,23 +254,51 @@ impl BeamCore {
         let qt = q.transpose();
         let mut out = BeamLocal {
             r: qt * g * l,
-            k: qt * h * q * l,
+            k: M12::zeros(),
             c: M12::zeros(),
             m: M12::zeros(),
         };
+        if jacobians {
+            let c2m = rot.c2(&m);
+            let sn = skew(&n);
+            let sy = skew(&y);
+            let mut b_gamma = SMatrix::<f64, 3, 9>::zeros();
+            b_gamma.fixed_view_mut::<3, 3>(0, 0).copy_from(&r.transpose());
+            b_gamma.fixed_view_mut::<3, 3>(0, 3).copy_from(&(sy * t));
+            let mut b_kappa = SMatrix::<f64, 3, 9>::zeros();
+            b_kappa.fixed_view_mut::<3, 3>(0, 3).copy_from(&c1p);
+            b_kappa.fixed_view_mut::<3, 3>(0, 6).copy_from(&t);
+            let mut h: M9 = b_gamma.transpose() * self.d_gamma * b_gamma + b_kappa.transpose() * self.d_kappa * b_kappa;
+            let g_xpsi = -(r * sn * t);
+            let g_psipsi = rot.c2(&n.cross(&y)) + tt * sn * sy * t + rot.c3(&m, &psip);
+            {
+                let mut add = |i: usize, j: usize, blk: &Matrix3<f64>| {
+                    let mut view = h.fixed_view_mut::<3, 3>(i, j);
+                    view += blk;
+                };
+                add(0, 3, &g_xpsi);
+                add(3, 0, &g_xpsi.transpose());
+                add(3, 3, &g_psipsi);
+                add(3, 6, &c2m.transpose());
+                add(6, 3, &c2m);
+            }
+            out.k = qt * h * q * l;
+        }
         if let Some((j, psi2, k2pi)) = unwrap {
             // chain rule through Psi2' = Psi2 (1 + 2 pi k / psi2)
             let f2 = Vector3::new(out.r[9], out.r[10], out.r[11]);
-            let mut b = M12::identity();
-            b.fixed_view_mut::<3, 3>(9, 9).copy_from(&j);
-            out.k = b.transpose() * out.k * b;
-            let theta = psi2.norm();
-            let pf = psi2.dot(&f2);
-            let hess = -(f2 * psi2.transpose() + psi2 * f2.transpose() + Matrix3::identity() * pf
-                - psi2 * psi2.transpose() * (3.0 * pf / (theta * theta)))
-                * (k2pi / theta.powi(3));
-            let mut kk = out.k.fixed_view_mut::<3, 3>(9, 9);
-            kk += hess;
+            if jacobians {
+                let mut b = M12::identity();
+                b.fixed_view_mut::<3, 3>(9, 9).copy_from(&j);
+                out.k = b.transpose() * out.k * b;
+                let theta = psi2.norm();
+                let pf = psi2.dot(&f2);
+                let hess = -(f2 * psi2.transpose() + psi2 * f2.transpose() + Matrix3::identity() * pf
+                    - psi2 * psi2.transpose() * (3.0 * pf / (theta * theta)))
+                    * (k2pi / theta.powi(3));
+                let mut kk = out.k.fixed_view_mut::<3, 3>(9, 9);
+                kk += hess;
+            }
             let r2 = j * f2;
             out.r.fixed_rows_mut::<3>(9).copy_from(&r2);
         }
@@ -456,6 +471,13 @@ impl Element for ReissnerBeam {
     fn evaluate(&self, _ctx: &EvalContext, state: &LocalState, out: &mut LocalContribution) {
         let local = self.core.evaluate(state.u, state.v, state.a);
         add_local(&local, out);
+    }
+
+    fn evaluate_residual(&self, _ctx: &EvalContext, state: &LocalState, out: &mut LocalContribution) {
+        let local = self.core.evaluate_residual(state.u, state.v, state.a);
+        for i in 0..12 {
+            out.residual[i] += local.r[i];
+        }
     }
 
     fn output_specs(&self) -> Vec<OutputSpec> {

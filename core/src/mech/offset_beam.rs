@@ -196,6 +196,20 @@ impl Element for OffsetBeam {
         add_local(&master, out);
     }
 
+    fn evaluate_residual(&self, _ctx: &EvalContext, state: &LocalState, out: &mut LocalContribution) {
+        let (ends, [su, sv, sa]) = self.slave_state(state);
+        let slave = self.core.evaluate_residual(su.as_slice(), sv.as_slice(), sa.as_slice());
+        let mut b = M12::identity();
+        for (k, e) in ends.iter().enumerate() {
+            let (i, j) = (6 * k, 6 * k + 3);
+            b.fixed_view_mut::<3, 3>(i, j).copy_from(&e.b);
+        }
+        let r = b.transpose() * slave.r;
+        for i in 0..12 {
+            out.residual[i] += r[i];
+        }
+    }
+
     fn output_specs(&self) -> Vec<OutputSpec> {
         resultant_specs()
     }

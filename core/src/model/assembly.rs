@@ -88,7 +88,9 @@ impl Assembler {
     }
 
     /// Evaluates every element at `(t, u, v, a)`; adds the residual, and,
-    /// when `coefficients` is given, the iteration matrix.
+    /// when `coefficients` is given, the iteration matrix. Without
+    /// coefficients the elements' residual-only path
+    /// ([`super::Element::evaluate_residual`]) is used.
     pub fn assemble(
         &mut self,
         model: &Model,
@@ -113,8 +115,14 @@ impl Assembler {
             gather(ids, v, lv);
             gather(ids, a, la);
             let out = &mut self.buffers[e];
-            out.clear();
-            element.evaluate(&ctx, &LocalState { u: lu, v: lv, a: la }, out);
+            let state = LocalState { u: lu, v: lv, a: la };
+            if coefficients.is_some() {
+                out.clear();
+                element.evaluate(&ctx, &state, out);
+            } else {
+                out.clear_residual();
+                element.evaluate_residual(&ctx, &state, out);
+            }
             for (k, id) in ids.iter().enumerate() {
                 if !self.pattern.is_replaced(id.0) {
                     self.residual[id.0] += out.residual[k];

@@ -68,6 +68,11 @@ impl LocalContribution {
         self.residual.is_empty()
     }
 
+    /// Sets the residual to zero (before a residual-only evaluation).
+    pub fn clear_residual(&mut self) {
+        self.residual.fill(0.0);
+    }
+
     /// Sets everything to zero.
     pub fn clear(&mut self) {
         self.residual.fill(0.0);
@@ -106,6 +111,15 @@ pub trait Element: Send + Sync + std::fmt::Debug {
 
     /// Adds the residual and the Jacobians at the given state into `out`.
     fn evaluate(&self, ctx: &EvalContext, state: &LocalState, out: &mut LocalContribution);
+
+    /// Adds the residual alone into `out.residual`, for callers that need no
+    /// Jacobians (line search, error estimates, modified Newton iterations):
+    /// it must equal [`Element::evaluate`]'s residual exactly
+    /// ([`super::jacobian_check::check_residual_only`]). `k`, `c` and `m`
+    /// are left in an unspecified state. The default runs the full evaluation.
+    fn evaluate_residual(&self, ctx: &EvalContext, state: &LocalState, out: &mut LocalContribution) {
+        self.evaluate(ctx, state, out);
+    }
 
     /// The scalars [`Element::outputs`] reports.
     fn output_specs(&self) -> Vec<OutputSpec> {

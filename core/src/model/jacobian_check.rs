@@ -122,6 +122,57 @@ pub fn check_jacobians(
     Ok(report)
 }
 
+/// Checks that [`Element::evaluate_residual`] adds exactly (bit for bit)
+/// the residual of [`Element::evaluate`] at `cfg.samples` random states
+/// drawn from `ranges` (`cfg.seed`, `cfg.t`; the tolerances are not used).
+/// The residual-only buffer starts with non-zero `k`, `c`, `m`, as in the
+/// assembler, where they hold the last full evaluation. Returns the number
+/// of states checked, or a message naming the element, row and state.
+pub fn check_residual_only(
+    element: &dyn Element,
+    signals: &Signals,
+    ranges: &StateBox,
+    cfg: &JacobianCheck,
+) -> Result<usize, String> {
+    let n = element.unknowns().len();
+    if ranges.u.len() != n || ranges.v.len() != n || ranges.a.len() != n {
+        return Err(format!("{}: state box does not match {} unknowns", element.name(), n));
+    }
+    let mut rng = StdRng::seed_from_u64(cfg.seed);
+    let draw = |rng: &mut StdRng, r: &[(f64, f64)]| -> Vec<f64> {
+        r.iter()
+            .map(|&(lo, hi)| if hi > lo { rng.random_range(lo..hi) } else { lo })
+            .collect()
+    };
+    for sample in 0..cfg.samples {
+        let (u, v, a) = (
+            draw(&mut rng, &ranges.u),
+            draw(&mut rng, &ranges.v),
+            draw(&mut rng, &ranges.a),
+        );
+        let full = evaluate(element, signals, cfg.t, &u, &v, &a);
+        let mut only = LocalContribution::new(n);
+        only.k.fill(1.0);
+        only.c.fill(-1.0);
+        only.m.fill(0.5);
+        let ctx = EvalContext { t: cfg.t, signals };
+        element.evaluate_residual(&ctx, &LocalState { u: &u, v: &v, a: &a }, &mut only);
+        for i in 0..n {
+            if full.residual[i].to_bits() != only.residual[i].to_bits() {
+                return Err(format!(
+                    "{}: residual-only row {i} is {:e}, the full evaluation gives {:e} (sample {sample}, seed {}, \
+                     u = {u:?}, v = {v:?}, a = {a:?})",
+                    element.name(),
+                    only.residual[i],
+                    full.residual[i],
+                    cfg.seed
+                ));
+            }
+        }
+    }
+    Ok(cfg.samples)
+}
+
 fn evaluate(element: &dyn Element, signals: &Signals, t: f64, u: &[f64], v: &[f64], a: &[f64]) -> LocalContribution {
     let mut out = LocalContribution::new(u.len());
     element.evaluate(&EvalContext { t, signals }, &LocalState { u, v, a }, &mut out);

@@ -13,7 +13,7 @@ use crate::hyd::pump::{PressureLimit, Pump, PumpFlow};
 use crate::hyd::relief_valve::{ReliefValve, ReliefValveParams};
 use crate::hyd::smooth::OpeningTable;
 use crate::hyd::spool::{Spool, SpoolResponse};
-use crate::model::jacobian_check::{JacobianCheck, StateBox, check_jacobians};
+use crate::model::jacobian_check::{JacobianCheck, StateBox, check_jacobians, check_residual_only};
 use crate::model::{Element, Interpolation, Signal, Signals, UnknownId, Unknowns};
 
 fn ids(n: usize) -> Vec<UnknownId> {
@@ -33,6 +33,7 @@ fn cfg(samples: usize) -> JacobianCheck {
 
 fn check(e: &dyn Element, signals: &Signals, sb: &StateBox, samples: usize) {
     check_jacobians(e, signals, sb, &cfg(samples)).unwrap_or_else(|m| panic!("{m}"));
+    check_residual_only(e, signals, sb, &cfg(samples)).unwrap_or_else(|m| panic!("{m}"));
 }
 
 fn spool_response() -> SpoolResponse {
@@ -91,6 +92,7 @@ fn orifice_jacobians_across_the_transition_and_the_opening() {
     .unwrap();
     let sb = StateBox::uniform(2, (-3.0 * ptr, 3.0 * ptr), (0.0, 0.0), (0.0, 0.0));
     check_jacobians(&sig, &signals, &sb, &JacobianCheck { t: 0.4, ..cfg(8) }).unwrap();
+    check_residual_only(&sig, &signals, &sb, &JacobianCheck { t: 0.4, ..cfg(8) }).unwrap();
 }
 
 /// Orifice, first order (eq. 90), flows of both signs.
