@@ -277,13 +277,8 @@ impl BeamCore {
             let mut b = M12::identity();
             b.fixed_view_mut::<3, 3>(9, 9).copy_from(&j);
             out.k = b.transpose() * out.k * b;
-            let theta = psi2.norm();
-            let pf = psi2.dot(&f2);
-            let hess = -(f2 * psi2.transpose() + psi2 * f2.transpose() + Matrix3::identity() * pf
-                - psi2 * psi2.transpose() * (3.0 * pf / (theta * theta)))
-                * (k2pi / theta.powi(3));
             let mut kk = out.k.fixed_view_mut::<3, 3>(9, 9);
-            kk += hess;
+            kk += representative_hessian(&psi2, &f2, k2pi);
             let r2 = j * f2;
             out.r.fixed_rows_mut::<3>(9).copy_from(&r2);
         }
@@ -325,7 +320,7 @@ impl BeamCore {
 /// rotation. Returns the local state with `Psi2'` and, when `k != 0`,
 /// `(dPsi2'/dPsi2, Psi2, 2 pi k)` for the chain rule.
 #[allow(clippy::type_complexity)]
-fn unwrap_node2(u: &[f64]) -> (V12, Option<(Matrix3<f64>, Vector3<f64>, f64)>) {
+pub(crate) fn unwrap_node2(u: &[f64]) -> (V12, Option<(Matrix3<f64>, Vector3<f64>, f64)>) {
     let mut w = V12::from_column_slice(u);
     let p1 = Vector3::new(u[3], u[4], u[5]);
     let p2 = Vector3::new(u[9], u[10], u[11]);
@@ -350,6 +345,17 @@ fn unwrap_node2(u: &[f64]) -> (V12, Option<(Matrix3<f64>, Vector3<f64>, f64)>) {
     let j = (Matrix3::identity() - n * n.transpose()) * s + n * n.transpose();
     w.fixed_rows_mut::<3>(9).copy_from(&(p2 * s));
     (w, Some((j, p2, k2pi)))
+}
+
+/// The second-derivative term of the chain rule through
+/// `Psi2' = Psi2 (1 + 2 pi k / psi2)`: `sum_i f_i d2 Psi2'_i / dPsi2^2`
+/// for the force `f` conjugate to `Psi2'`.
+pub(crate) fn representative_hessian(psi2: &Vector3<f64>, f2: &Vector3<f64>, k2pi: f64) -> Matrix3<f64> {
+    let theta = psi2.norm();
+    let pf = psi2.dot(f2);
+    -(f2 * psi2.transpose() + psi2 * f2.transpose() + Matrix3::identity() * pf
+        - psi2 * psi2.transpose() * (3.0 * pf / (theta * theta)))
+        * (k2pi / theta.powi(3))
 }
 
 /// Adds a 12-unknown local result into the element buffers.

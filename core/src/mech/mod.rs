@@ -13,6 +13,7 @@ mod load;
 mod mass;
 mod node;
 mod offset_beam;
+pub mod reduced;
 mod rod;
 pub mod rotated;
 pub mod section;
