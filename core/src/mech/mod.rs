@@ -17,6 +17,7 @@ pub mod reduced;
 mod rod;
 pub mod rotated;
 pub mod section;
+mod sliding_joint;
 mod spring;
 
 pub use beam::{BeamOrientation, ReissnerBeam};
@@ -29,4 +30,5 @@ pub use node::{NodeDofs, add_node};
 pub use offset_beam::OffsetBeam;
 pub use rod::LengthControlledRod;
 pub use section::{Material, SectionGeometry, SectionPoint, SectionProperties, SectionShape, ShapedSection};
+pub use sliding_joint::SlidingJoint;
 pub use spring::TranslationalSpring;

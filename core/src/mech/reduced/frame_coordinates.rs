@@ -172,8 +172,5 @@ pub(crate) fn elastic_state(offsets: &[Vector3<f64>], stiffness: &DMatrix<f64>, 
             force.fixed_rows_mut::<3>(at).copy_from(&(jac * f2));
         }
     }
-    ElasticState {
-        force,
-        stiffness: k,
-    }
+    ElasticState { force, stiffness: k }
 }
