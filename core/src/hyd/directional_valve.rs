@@ -189,16 +189,9 @@ impl DirectionalValve {
             f(4, P, T, q, dq, dqa * da, 0.0);
         }
     }
-}
-
-impl Element for DirectionalValve {
-    fn name(&self) -> &str {
-        &self.name
-    }
-    fn unknowns(&self) -> &[UnknownId] {
-        &self.ids
-    }
-    fn evaluate(&self, ctx: &EvalContext, s: &LocalState, out: &mut LocalContribution) {
+    /// Adds the flow rows of the four (five) paths at local ports
+    /// `P, T, A, B` and their derivatives (including by the spool position `x`).
+    pub(crate) fn add_flow_rows(&self, s: &LocalState, out: &mut LocalContribution) {
         self.paths(s, |_, i, j, q, dq, dqx, _| {
             out.residual[i] += q;
             out.residual[j] -= q;
@@ -209,6 +202,23 @@ impl Element for DirectionalValve {
             out.k[(i, X)] += dqx;
             out.k[(j, X)] -= dqx;
         });
+    }
+
+    /// The valve's parameters.
+    pub fn params(&self) -> &DirectionalValveParams {
+        &self.p
+    }
+}
+
+impl Element for DirectionalValve {
+    fn name(&self) -> &str {
+        &self.name
+    }
+    fn unknowns(&self) -> &[UnknownId] {
+        &self.ids
+    }
+    fn evaluate(&self, ctx: &EvalContext, s: &LocalState, out: &mut LocalContribution) {
+        self.add_flow_rows(s, out);
         let cmd = self.p.spool.command(ctx, self.signal);
         self.p.spool.add_rows(cmd, X, V, s, out);
     }

@@ -11,4 +11,5 @@ mod hagen_poiseuille_line;
 mod joukowsky_valve_closure;
 mod line_modal_convergence_to_bessel;
 mod line_resonance_frequencies;
+mod proportional_valve_step_response;
 mod relief_valve_full_pump_flow;
