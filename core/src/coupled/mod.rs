@@ -10,9 +10,12 @@ mod error;
 mod friction;
 mod geometry;
 mod leakage;
+mod limit_switch;
 mod lugre;
 mod tanh_friction;
 
+#[cfg(test)]
+mod regenerative_cycle_tests;
 #[cfg(test)]
 mod tests;
 #[cfg(test)]
@@ -24,5 +27,6 @@ pub use error::CylinderError;
 pub use friction::{BristleRate, Friction, SealFriction};
 pub use geometry::CylinderGeometry;
 pub use leakage::Leakage;
+pub use limit_switch::{LimitSwitch, SwitchWindow};
 pub use lugre::LuGreFriction;
 pub use tanh_friction::TanhFriction;
