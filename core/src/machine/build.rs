@@ -21,6 +21,8 @@ use crate::hyd::{
     PilotReliefParams, PortOpenings, PressureLimit, Pump, PumpFlow, ReliefValve, ReliefValveParams, SpoolResponse,
     TransmissionLine,
 };
+use crate::mech::SlidingJoint;
+use crate::mech::reduced::{CraigBampton, ReducedBody, add_modal_unknowns};
 use crate::mech::{
     BeamOrientation, Gravity, GravityPoint, Hinge, LengthControlledRod, Material, MechError, MomentKind, NodalLoad,
     NodeDofs, OffsetBeam, PointMass, ReissnerBeam, SectionProperties, SectionShape, ShapedSection, TranslationalSpring,
@@ -152,6 +154,8 @@ impl Machine {
         b.hydraulics();
         b.cylinders();
         b.gravity();
+        b.reduced_bodies();
+        b.sliding_joints();
         b.faults.into_result()?;
         let Builder {
             model,
@@ -1225,4 +1229,82 @@ fn quantities(model: &Model, pressure: &[PressureNode], nodes: &[StructuralNode]
         }
     }
     q
+}
+
+// ----------------------------------------------- reduced bodies, sliding joints
+
+impl Builder<'_> {
+    fn reduced_bodies(&mut self) {
+        let d = self.d;
+        let gravity = d.structure.gravity_m_s2.map_or(Vector3::zeros(), Vector3::from);
+        for (i, r) in d.reduced_bodies.iter().enumerate() {
+            let location = format!("reduced_bodies[{i}] ({})", r.id);
+            let interface: Vec<Option<StructuralNode>> = r
+                .interface
+                .iter()
+                .enumerate()
+                .map(|(k, id)| self.node(&location, &format!("interface[{k}]"), id))
+                .collect();
+            let Some(interface) = interface.into_iter().collect::<Option<Vec<_>>>() else {
+                continue;
+            };
+            let positions: Vec<Vector3<f64>> = interface.iter().map(|n| n.position).collect();
+            let mut faults = Faults::new();
+            let sub = r.substructure(&location, &positions, |s| self.section(&location, s), &mut faults);
+            for f in faults.as_slice() {
+                self.faults.push(f.location.clone(), f.message.clone());
+            }
+            let Some(sub) = sub else { continue };
+            let reduction = match CraigBampton::new(sub, r.modes) {
+                Ok(c) => c,
+                Err(e) => {
+                    self.faults.push(location, e.to_string());
+                    continue;
+                }
+            };
+            let modal = add_modal_unknowns(&mut self.model, &r.id, r.modes, 1e-3);
+            let dofs: Vec<NodeDofs> = interface.iter().map(|n| n.dofs).collect();
+            let body = ReducedBody::new(r.id.clone(), reduction, &dofs, &modal, gravity, r.damping_ratio)
+                .map(|b| Box::new(b) as Box<dyn Element>)
+                .map_err(|e| e.to_string());
+            self.add(&location, body);
+        }
+    }
+
+    fn sliding_joints(&mut self) {
+        let d = self.d;
+        for (i, j) in d.sliding_joints.iter().enumerate() {
+            let location = format!("sliding_joints[{i}] ({})", j.id);
+            let (a, b) = self.node_pair(&location, &j.nodes);
+            let signal = match &j.slide {
+                Some(id) => match self.input(&location, "slide", id) {
+                    Some(s) => Some(s),
+                    None => continue,
+                },
+                None => None,
+            };
+            let (Some(a), Some(b)) = (a, b) else { continue };
+            let slide = self
+                .model
+                .unknowns
+                .add(format!("{}.s", j.id), Order::Algebraic, Field::Displacement, 1e-3);
+            let joint = SlidingJoint::new(
+                j.id.clone(),
+                [a.dofs, b.dofs],
+                [a.position, b.position],
+                Vector3::from(j.axis),
+                slide,
+                j.translation_stiffness_n_m,
+                j.rotation_stiffness_n_m_rad,
+            )
+            .map(|x| Box::new(x) as Box<dyn Element>)
+            .map_err(|e| e.to_string());
+            if self.add(&location, joint).is_some()
+                && let Some(s) = signal
+                && let Err(e) = self.model.prescribe(slide, Prescribed::Signal(s))
+            {
+                self.faults.push(location, e.to_string());
+            }
+        }
+    }
 }

@@ -4,6 +4,7 @@
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
+use super::components::{ReducedBodySpec, SlidingJointSpec};
 use super::cylinder::CylinderSpec;
 use super::fault::MachineError;
 use super::hydraulics::{FluidSpec, HydraulicsSpec};
@@ -114,6 +115,12 @@ pub struct MachineDescription {
     /// Run settings.
     #[serde(default)]
     pub simulation: SimulationSpec,
+    /// Flexible bodies reduced by Craig-Bampton.
+    #[serde(default)]
+    pub reduced_bodies: Vec<ReducedBodySpec>,
+    /// Sliding (prismatic) joints.
+    #[serde(default)]
+    pub sliding_joints: Vec<SlidingJointSpec>,
 }
 
 impl MachineDescription {

@@ -7,6 +7,7 @@
 
 mod build;
 pub mod builtin;
+pub mod components;
 pub mod cylinder;
 mod description;
 mod fault;

@@ -5,3 +5,4 @@ mod cylinder_mass_hydraulic_frequency;
 mod faults_are_named;
 mod fig17_builtin_matches_reference_circuit;
 mod formats_and_schema;
+mod reduced_body_and_sliding_joint_files;

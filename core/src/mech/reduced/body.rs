@@ -163,7 +163,7 @@ impl Element for ReducedBody {
         let mut specs = Vec::new();
         for beam in &self.reduction.substructure().beams {
             for s in resultant_specs() {
-                specs.push(OutputSpec::new(format!("{}.{}", beam.name, s.name), s.unit));
+                specs.push(OutputSpec::new(format!("{}_{}", beam.name, s.name), s.unit));
             }
         }
         specs
