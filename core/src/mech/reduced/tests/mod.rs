@@ -5,6 +5,7 @@
 mod cantilever_static;
 mod frequency_convergence;
 mod jacobians;
+mod large_rotation_pendulum;
 mod objectivity;
 mod validation;
 
