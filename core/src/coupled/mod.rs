@@ -17,6 +17,8 @@ mod tanh_friction;
 #[cfg(test)]
 mod regenerative_cycle_tests;
 #[cfg(test)]
+mod telescope_tests;
+#[cfg(test)]
 mod tests;
 #[cfg(test)]
 mod transient_tests;
