@@ -1,0 +1,136 @@
+//! The run pipeline: duty cycle -> initial state -> time integration ->
+//! time series (see the module docs of [`super`]).
+
+use std::time::Instant;
+
+use crate::machine::Machine;
+use crate::solve::{State, Transient};
+
+use super::drive_mode::drive_modes;
+use super::duty_cycle::DutyCycle;
+use super::error::RunError;
+use super::events::input_events;
+use super::hot_spots::hot_spot_stresses;
+use super::initial_state::initial_state;
+use super::options::{RunOptions, RunProgress};
+use super::output::{HotSpotSeries, RunOutput, Series};
+use super::sensor_fit::sensor_fits;
+use super::settings::{output_times, transient_options};
+use super::structure_frames::StructureFrames;
+
+/// Most output rows a run may ask for.
+const MAX_ROWS: f64 = 1e7;
+
+/// Runs the machine from its static equilibrium at t = 0 over the duty
+/// cycle (whose channels replace the scenarios of the inputs they drive)
+/// or over its own scenario; `progress` is called after every output row.
+pub fn run(
+    machine: &mut Machine,
+    duty: Option<&DutyCycle>,
+    options: &RunOptions,
+    progress: &mut dyn FnMut(&RunProgress),
+) -> Result<RunOutput, RunError> {
+    let started = Instant::now();
+    let deadline = options.wall_time_limit.map(|d| started + d);
+    let name = machine.description.name.clone();
+    let machine_error = |message: String| RunError::Machine {
+        machine: name.clone(),
+        message,
+    };
+    let initial_error = |message: String| RunError::InitialState {
+        machine: name.clone(),
+        message,
+    };
+    if let Some(d) = duty {
+        let sensor_channels: Vec<String> = machine.sensors.iter().map(|s| s.channel.clone()).collect();
+        let names: Vec<&str> = sensor_channels.iter().map(String::as_str).collect();
+        d.drive(machine, &names)?;
+    }
+    let machine: &Machine = machine;
+    let sim = &machine.description.simulation;
+    let t_end = options
+        .t_end_s
+        .or(duty.and_then(DutyCycle::end_time))
+        .or(sim.t_end_s)
+        .ok_or_else(|| {
+            machine_error("no end time: give one in the run options, a duty cycle or simulation.t_end_s".into())
+        })?;
+    if !(t_end.is_finite() && t_end > 0.0) {
+        return Err(machine_error(format!(
+            "the end time must be a positive number of seconds, got {t_end}"
+        )));
+    }
+    let dt = options.output_interval_s.unwrap_or(sim.output_interval_ms * 1e-3);
+    if !(dt.is_finite() && dt > 0.0 && t_end / dt <= MAX_ROWS) {
+        return Err(machine_error(format!(
+            "the output interval must be positive and give at most {MAX_ROWS:e} rows, got {dt} s over {t_end} s"
+        )));
+    }
+
+    let start = initial_state(machine).map_err(|e| initial_error(e.0))?;
+    if deadline.is_some_and(|d| Instant::now() >= d) {
+        return Err(RunError::WallTimeExceeded { t_s: 0.0 });
+    }
+
+    let times = output_times(t_end, dt);
+    let mut solver_options = transient_options(machine, Vec::new());
+    solver_options.deadline = deadline;
+    let mut transient = Transient::new(&machine.model, &start.state, &solver_options)
+        .map_err(|e| initial_error(format!("consistent initial rates: {e}")))?;
+
+    let mut quantities: Vec<Series> = machine
+        .quantities
+        .iter()
+        .map(|q| Series {
+            name: q.name.clone(),
+            values: Vec::with_capacity(times.len()),
+        })
+        .collect();
+    let mut hot_spots: Vec<HotSpotSeries> = machine
+        .hot_spots
+        .iter()
+        .map(|h| HotSpotSeries {
+            name: h.id.clone(),
+            element: h.element.clone(),
+            curve: h.curve.clone(),
+            scf: h.scf,
+            stress_pa: Vec::with_capacity(times.len()),
+        })
+        .collect();
+    let mut structure = StructureFrames::new(machine);
+    let mut record = |state: &State| {
+        for (series, value) in quantities.iter_mut().zip(machine.quantity_values(state)) {
+            series.values.push(value);
+        }
+        for (series, value) in hot_spots.iter_mut().zip(hot_spot_stresses(machine, state)) {
+            series.stress_pa.push(value);
+        }
+        structure.push(machine, state);
+    };
+    record(&transient.state);
+    for &t in times.iter().skip(1) {
+        transient.run_to(t, |_| {})?;
+        record(&transient.state);
+        progress(&RunProgress {
+            t_s: t,
+            t_end_s: t_end,
+            steps: transient.report.steps,
+        });
+    }
+
+    let drive_modes = drive_modes(machine, duty);
+    let sensors = duty.map_or_else(Vec::new, |d| sensor_fits(machine, d, &times, &quantities));
+    Ok(RunOutput {
+        events: input_events(machine, t_end),
+        quantities,
+        sensors,
+        hot_spots,
+        drive_modes,
+        structure,
+        time_s: times,
+        report: transient.report,
+        static_newton_iterations: start.newton_iterations,
+        initial_residual_norm: start.residual_norm,
+        wall_time_s: started.elapsed().as_secs_f64(),
+    })
+}
