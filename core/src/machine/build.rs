@@ -13,14 +13,16 @@ use super::fault::{Fault, Faults, MachineError};
 use super::hydraulics::{ComponentSpec, FluidSpec};
 use super::sensor::Sensor;
 use super::structure::{SectionSpec, ShapeSpec, StructuralElementSpec};
-use crate::coupled::{Cylinder, CylinderConnection, CylinderGeometry, Friction, LuGreFriction, TanhFriction};
+use crate::coupled::{
+    Cylinder, CylinderConnection, CylinderGeometry, Friction, LimitSwitch, LuGreFriction, SwitchWindow, TanhFriction,
+};
 use crate::hyd::orifice::{OrificeLaw, RE_TRANSITION};
 use crate::hyd::smooth::OpeningTable;
 use crate::hyd::{
     Accumulator, BulkModulus, Centre, CheckValve, CheckValveParams, DirectionalValve, DirectionalValveParams, EndKind,
-    FixedVolume, Fluid, HydError, InertialOrifice, LineEnd, LineParams, LoadHoldingValve, Opening, Orifice,
-    PilotReliefParams, PortOpenings, PressureLimit, Pump, PumpFlow, ReliefValve, ReliefValveParams, SpoolResponse,
-    TransmissionLine,
+    FixedVolume, Fluid, HydError, InertialOrifice, LineEnd, LineParams, LoadHoldingValve, Opening, OpeningCurve,
+    Orifice, PilotReliefParams, PortOpenings, PressureLimit, Pump, PumpFlow, ReliefValve, ReliefValveParams,
+    SpoolResponse, TransmissionLine,
 };
 use crate::mech::SlidingJoint;
 use crate::mech::reduced::{CraigBampton, ReducedBody, add_modal_unknowns};
@@ -153,10 +155,12 @@ impl Machine {
             pressure_nodes: Vec::new(),
             initial_u: Vec::new(),
             gravity_points: Vec::new(),
+            switches: HashMap::new(),
         };
         b.check_ids();
         b.inputs();
         b.structure();
+        b.limit_switches();
         b.hydraulics();
         b.cylinders();
         b.gravity();
@@ -267,6 +271,7 @@ struct Builder<'d> {
     pressure_nodes: Vec<PressureNode>,
     initial_u: Vec<f64>,
     gravity_points: Vec<GravityPoint>,
+    switches: HashMap<String, UnknownId>,
 }
 
 fn unique<'a>(faults: &mut Faults, list: &str, ids: impl Iterator<Item = &'a str>) {
@@ -314,7 +319,8 @@ impl Builder<'_> {
             .iter()
             .map(|e| e.id())
             .chain(d.hydraulics.components.iter().map(|c| c.id()))
-            .chain(d.cylinders.iter().map(|c| c.id.as_str()));
+            .chain(d.cylinders.iter().map(|c| c.id.as_str()))
+            .chain(d.limit_switches.iter().map(|l| l.id.as_str()));
         unique(&mut self.faults, "elements and components", names);
     }
 
@@ -801,14 +807,13 @@ impl Builder<'_> {
             }),
         };
         let stroke = c.stroke_mm * 1e-3;
-        let reference_stroke = c.reference_stroke_mm.map_or(0.5 * stroke, |s| s * 1e-3);
         let geometry = CylinderGeometry {
             piston_diameter: c.piston_diameter_mm * 1e-3,
             rod_diameter: c.rod_diameter_mm * 1e-3,
             stroke,
             dead_volume_a: Unit::Litre.to_si(c.dead_volume_a_l),
             dead_volume_b: Unit::Litre.to_si(c.dead_volume_b_l),
-            length_at_zero_stroke: (rod.position - cap.position).norm() - reference_stroke,
+            length_at_zero_stroke: length_at_zero_stroke(c, &cap, &rod),
         };
         let bristle = match friction {
             Friction::LuGre(_) => Some(self.model.unknowns.add(
@@ -851,6 +856,30 @@ impl Builder<'_> {
         }
         let nodes: Vec<(UnknownId, EndKind)> = nodes.into_iter().flatten().collect();
         let inputs: Vec<SignalId> = inputs.into_iter().flatten().collect();
+        let switch = match c {
+            ComponentSpec::Orifice {
+                switch: Some(sw),
+                opening,
+                closed_when_on,
+                ..
+            } => {
+                if opening.is_some() {
+                    self.faults.push(location, "give either opening or switch, not both");
+                    return;
+                }
+                match self.switches.get(sw) {
+                    Some(&state) => Some((state, *closed_when_on)),
+                    None => {
+                        self.faults.push(
+                            location,
+                            format!("switch refers to limit switch \"{sw}\", which does not exist"),
+                        );
+                        return;
+                    }
+                }
+            }
+            _ => None,
+        };
         let p = |k: usize| nodes[k].0;
         let area = |d_mm: f64| std::f64::consts::PI * 0.25 * (d_mm * 1e-3).powi(2);
         let law = |cd: f64, d_mm: f64| OrificeLaw::new(c.id(), fluid, cd, d_mm * 1e-3, RE_TRANSITION);
@@ -880,15 +909,24 @@ impl Builder<'_> {
                 discharge_coefficient,
                 ..
             } => {
-                let opening = match inputs.first() {
-                    Some(s) => Opening::Signal {
+                let opening = match (inputs.first(), switch) {
+                    (Some(s), _) => Ok(Opening::Signal {
                         signal: *s,
                         max_area: area(*diameter_mm),
-                    },
-                    None => Opening::Fixed(area(*diameter_mm)),
+                    }),
+                    (None, Some((state, closed_when_on))) => {
+                        let y = if closed_when_on { vec![1.0, 0.0] } else { vec![0.0, 1.0] };
+                        OpeningTable::new(&name, vec![0.0, 1.0], y).map(|t| Opening::Spool {
+                            spool: state,
+                            curve: OpeningCurve::Table(t),
+                            max_area: area(*diameter_mm),
+                            leakage: SWITCHED_LEAKAGE * area(*diameter_mm),
+                        })
+                    }
+                    (None, None) => Ok(Opening::Fixed(area(*diameter_mm))),
                 };
                 hyd(law(*discharge_coefficient, *diameter_mm)
-                    .and_then(|l| Orifice::new(name, p(0), p(1), l, opening))
+                    .and_then(|l| Orifice::new(name, p(0), p(1), l, opening?))
                     .map(|x| Box::new(x) as Box<dyn Element>))
             }
             ComponentSpec::InertialOrifice {
@@ -1348,6 +1386,74 @@ impl Builder<'_> {
                 && let Err(e) = self.model.prescribe(slide, Prescribed::Signal(s))
             {
                 self.faults.push(location, e.to_string());
+            }
+        }
+    }
+}
+
+// ------------------------------------------------------------- limit switches
+
+/// Area of a switched-off path relative to its full opening (keeps the
+/// closed path's pressure-flow relation regular).
+const SWITCHED_LEAKAGE: f64 = 1e-6;
+
+/// Pin-to-pin length of a cylinder at zero stroke: the reference length
+/// minus the reference stroke (default: half the stroke).
+fn length_at_zero_stroke(c: &CylinderSpec, cap: &StructuralNode, rod: &StructuralNode) -> f64 {
+    let reference_stroke = c.reference_stroke_mm.map_or(0.5 * c.stroke_mm, |s| s) * 1e-3;
+    (rod.position - cap.position).norm() - reference_stroke
+}
+
+impl Builder<'_> {
+    fn limit_switches(&mut self) {
+        let d = self.d;
+        for (i, l) in d.limit_switches.iter().enumerate() {
+            let location = format!("limit_switches[{i}] ({})", l.id);
+            let Some(c) = d.cylinders.iter().find(|c| c.id == l.cylinder) else {
+                self.faults.push(
+                    location,
+                    format!("cylinder refers to cylinder \"{}\", which does not exist", l.cylinder),
+                );
+                continue;
+            };
+            let enable = match &l.enable {
+                Some(id) => match self.input(&location, "enable", id) {
+                    Some(s) => Some(s),
+                    None => continue,
+                },
+                None => None,
+            };
+            let cap = self.node(&location, "cylinder cap_node", &c.cap_node);
+            let rod = self.node(&location, "cylinder rod_node", &c.rod_node);
+            let (Some(cap), Some(rod)) = (cap, rod) else { continue };
+            let window = SwitchWindow {
+                on_above: l.on_above_mm.map(|x| x * 1e-3),
+                on_below: l.on_below_mm.map(|x| x * 1e-3),
+                width: l.width_mm * 1e-3,
+            };
+            let length0 = length_at_zero_stroke(c, &cap, &rod);
+            let state = self
+                .model
+                .unknowns
+                .add(format!("{}.s", l.id), Order::Algebraic, Field::Spool, 1.0);
+            let e0 = enable.map_or(1.0, |s| self.model.signals.value(s, 0.0).clamp(0.0, 1.0));
+            let s0 = e0 * window.value((rod.position - cap.position).norm() - length0).0;
+            let switch = LimitSwitch::new(
+                l.id.clone(),
+                cap.dofs.translation,
+                rod.dofs.translation,
+                cap.position.into(),
+                rod.position.into(),
+                length0,
+                state,
+                window,
+                enable,
+            )
+            .map(|x| Box::new(x) as Box<dyn Element>)
+            .map_err(|e| e.to_string());
+            if self.add(&location, switch).is_some() {
+                self.set_initial(state, s0);
+                self.switches.insert(l.id.clone(), state);
             }
         }
     }

@@ -38,6 +38,11 @@ pub const BUILTINS: &[Builtin] = &[
         summary: "cmm-lift with the lift cylinder as a length-controlled rod, simulation case 1, Hermite length function",
         text: include_str!("../../machines/cmm-lift-rod-hermite.toml"),
     },
+    Builtin {
+        name: "hooklift",
+        summary: "seed 001 hooklift: flexible middle frame, two cylinders on opposite sides, load holding valve, regenerative fast loading switched by limit switches",
+        text: include_str!("../../machines/hooklift.toml"),
+    },
 ];
 
 /// The built-in machine of that name.

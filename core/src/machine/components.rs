@@ -142,3 +142,32 @@ pub struct SlidingJointSpec {
     #[serde(default)]
     pub slide: Option<String>,
 }
+
+/// A limit switch on a cylinder's stroke (seed 001 ch. 4: limit switches
+/// 10 cm from the cylinder ends switch the valves between the normal and the
+/// regenerative cycle). Its state (0 off, 1 on; reported as `<id>_state_1`)
+/// opens orifices that name it in `switch`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct LimitSwitchSpec {
+    /// Unique id (an element name).
+    pub id: String,
+    /// The cylinder whose stroke it reads (`cylinders[].id`).
+    pub cylinder: String,
+    /// On above this stroke, mm (absent: from the start of the stroke).
+    #[serde(default)]
+    pub on_above_mm: Option<f64>,
+    /// On below this stroke, mm (absent: to the end of the stroke).
+    #[serde(default)]
+    pub on_below_mm: Option<f64>,
+    /// Width of each smooth transition, mm.
+    #[serde(default = "default_switch_width_mm")]
+    pub width_mm: f64,
+    /// Input id enabling the switch (0..1, e.g. a fast-loading button); absent: always enabled.
+    #[serde(default)]
+    pub enable: Option<String>,
+}
+
+fn default_switch_width_mm() -> f64 {
+    10.0
+}

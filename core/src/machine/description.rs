@@ -4,7 +4,7 @@
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-use super::components::{ReducedBodySpec, SlidingJointSpec};
+use super::components::{LimitSwitchSpec, ReducedBodySpec, SlidingJointSpec};
 use super::cylinder::CylinderSpec;
 use super::fault::MachineError;
 use super::hot_spot::HotSpotSpec;
@@ -129,6 +129,9 @@ pub struct MachineDescription {
     /// Sliding (prismatic) joints.
     #[serde(default)]
     pub sliding_joints: Vec<SlidingJointSpec>,
+    /// Limit switches on cylinder strokes that open and close orifices.
+    #[serde(default)]
+    pub limit_switches: Vec<LimitSwitchSpec>,
 }
 
 impl MachineDescription {

@@ -163,6 +163,13 @@ pub enum ComponentSpec {
         /// Input id giving the relative opening (absent: always open).
         #[serde(default)]
         opening: Option<String>,
+        /// Limit switch id (`limit_switches`) whose state opens the orifice
+        /// (seed 001 ch. 4: valves switched by limit switches); not with `opening`.
+        #[serde(default)]
+        switch: Option<String>,
+        /// With `switch`: open while the switch is off, closed while it is on.
+        #[serde(default)]
+        closed_when_on: bool,
     },
     /// First-order orifice with fluid inertia (seed 000 eq. 90): the flow is a
     /// state. Use it next to zero-volume junctions, where a zeroth-order

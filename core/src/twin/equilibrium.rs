@@ -25,12 +25,18 @@ pub fn static_equilibrium(machine: &Machine, t: f64) -> Result<Equilibrium, Solv
         .chain((t > 0.0).then_some(t))
         .collect();
     // Full Newton; the line search helps the valves of a circuit but slows
-    // the large-rotation beams of a structure, so it is used only without one.
+    // the large-rotation beams of a structure, so it is used only without one
+    // (or with the whole structure held, as in the hydraulic stage of the
+    // initial state).
+    let structure_held = machine
+        .structural_nodes
+        .iter()
+        .all(|n| n.dofs.ids().iter().all(|id| machine.model.is_prescribed(id.0)));
     let options = StaticOptions {
         newton: NewtonOptions {
             max_iterations: 50,
             modified: false,
-            line_search: machine.structural_nodes.is_empty(),
+            line_search: structure_held,
             ..NewtonOptions::default()
         },
         ..StaticOptions::default()

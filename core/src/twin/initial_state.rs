@@ -56,6 +56,7 @@ fn structure_with_rods(d: &MachineDescription) -> Result<MachineDescription, Ini
     let mut s = d.clone();
     s.hydraulics = Default::default();
     s.cylinders.clear();
+    s.limit_switches.clear();
     s.sensors.clear();
     s.hot_spots.clear();
     let bulk = d.fluid.as_ref().map_or(0.0, |f| f.bulk_modulus_mpa * 1e6);
