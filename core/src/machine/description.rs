@@ -4,6 +4,7 @@
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
+use super::components::{LimitSwitchSpec, ReducedBodySpec, SlidingJointSpec};
 use super::cylinder::CylinderSpec;
 use super::fault::MachineError;
 use super::hot_spot::HotSpotSpec;
@@ -122,6 +123,15 @@ pub struct MachineDescription {
     /// Run settings.
     #[serde(default)]
     pub simulation: SimulationSpec,
+    /// Flexible bodies reduced by Craig-Bampton.
+    #[serde(default)]
+    pub reduced_bodies: Vec<ReducedBodySpec>,
+    /// Sliding (prismatic) joints.
+    #[serde(default)]
+    pub sliding_joints: Vec<SlidingJointSpec>,
+    /// Limit switches on cylinder strokes that open and close orifices.
+    #[serde(default)]
+    pub limit_switches: Vec<LimitSwitchSpec>,
 }
 
 impl MachineDescription {
