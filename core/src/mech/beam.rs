@@ -31,7 +31,7 @@ use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
 use super::error::{MechError, finite_vector};
 use super::gravity::GravityPoint;
-use super::inertia::rotary_inertia;
+use super::inertia::{rotary_inertia, rotary_inertia_force};
 use super::node::NodeDofs;
 use super::section::SectionProperties;
 use crate::math::so3::{Rotation, skew, tangent};
@@ -318,6 +318,12 @@ impl BeamCore {
         // rotary inertia lumped at the nodes
         if self.j_node.abs().max() > 0.0 {
             for at in [3, 9] {
+                if !jacobians {
+                    let (psi, rate, acc) = (Self::v3(u, at), Self::v3(v, at), Self::v3(a, at));
+                    let mut rr = out.r.fixed_rows_mut::<3>(at);
+                    rr += rotary_inertia_force(&self.j_node, &psi, &rate, &acc);
+                    continue;
+                }
                 let ri = rotary_inertia(&self.j_node, &Self::v3(u, at), &Self::v3(v, at), &Self::v3(a, at));
                 let mut rr = out.r.fixed_rows_mut::<3>(at);
                 rr += ri.force;

@@ -49,3 +49,21 @@ pub fn rotary_inertia(
         k: rot.c2(&h) + tt * (j * (rot.c1(psi_ddot) + rot.c5(psi_dot)) + gyro * c1v),
     }
 }
+
+/// The inertial moment `f = T^T (J W' + W x J W)` of [`rotary_inertia`]
+/// alone, by the same operations (for residual-only evaluations).
+pub fn rotary_inertia_force(
+    j: &Matrix3<f64>,
+    psi: &Vector3<f64>,
+    psi_dot: &Vector3<f64>,
+    psi_ddot: &Vector3<f64>,
+) -> Vector3<f64> {
+    let rot = Rotation::new(psi);
+    let t = rot.t;
+    let t_dot = rot.tangent_rate(psi_dot);
+    let w = t * psi_dot;
+    let w_dot = t * psi_ddot + t_dot * psi_dot;
+    let jw = j * w;
+    let h = j * w_dot + w.cross(&jw);
+    t.transpose() * h
+}
