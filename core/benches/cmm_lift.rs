@@ -4,7 +4,8 @@
 //! machine's default tolerances, 10 ms output rows with hot-spot stresses)
 //! and, for comparison in the same run, the same cycle with the lift
 //! cylinder as a length-controlled rod (`cmm-lift-rod-linear`) and one
-//! residual + iteration-matrix assembly of the hydraulic model. Prints the
+//! residual + iteration-matrix assembly of the hydraulic model (the
+//! baseline) and one residual-only assembly. Prints the
 //! solver's work counters once; the real-time factor is 2.5 s over the
 //! median.
 
