@@ -19,10 +19,10 @@ use crate::coupled::{
 use crate::hyd::orifice::{OrificeLaw, RE_TRANSITION};
 use crate::hyd::smooth::OpeningTable;
 use crate::hyd::{
-    Accumulator, BulkModulus, Centre, CheckValve, CheckValveParams, DirectionalValve, DirectionalValveParams, EndKind,
-    FixedVolume, Fluid, HydError, InertialOrifice, LineEnd, LineParams, LoadHoldingValve, Opening, OpeningCurve,
-    Orifice, PilotReliefParams, PortOpenings, PressureLimit, Pump, PumpFlow, ReliefValve, ReliefValveParams,
-    SpoolResponse, TransmissionLine,
+    Accumulator, BulkModulus, Centre, CheckValve, CheckValveParams, CommandDelay, DirectionalValve,
+    DirectionalValveParams, EndKind, FixedVolume, Fluid, HydError, InertialOrifice, LineEnd, LineParams,
+    LoadHoldingValve, Opening, OpeningCurve, Orifice, PilotReliefParams, PortOpenings, PressureLimit,
+    ProportionalValve, Pump, PumpFlow, ReliefValve, ReliefValveParams, SpoolResponse, TransmissionLine,
 };
 use crate::mech::SlidingJoint;
 use crate::mech::reduced::{CraigBampton, ReducedBody, add_modal_unknowns};
@@ -993,6 +993,13 @@ impl Builder<'_> {
                     .model
                     .unknowns
                     .add(format!("{name}.spool_v"), Order::First, Field::Spool, 10.0);
+                let delay_states: Vec<UnknownId> = (0..spool.pade_order.unwrap_or(0).min(2))
+                    .map(|k| {
+                        self.model
+                            .unknowns
+                            .add(format!("{name}.delay_{k}"), Order::First, Field::Spool, 0.1)
+                    })
+                    .collect();
                 let openings = match opening_tables {
                     None => Ok(PortOpenings::Geometry {
                         overlap: *overlap,
@@ -1041,8 +1048,21 @@ impl Builder<'_> {
                         centre,
                         spool: response,
                     };
-                    DirectionalValve::new(name, [p(0), p(1), p(2), p(3)], [x, v], inputs[0], params)
-                        .map(|x| Box::new(x) as Box<dyn Element>)
+                    let ports = [p(0), p(1), p(2), p(3)];
+                    match spool.pade_order {
+                        None => DirectionalValve::new(name, ports, [x, v], inputs[0], params)
+                            .map(|x| Box::new(x) as Box<dyn Element>),
+                        Some(order) => ProportionalValve::new(
+                            name.clone(),
+                            ports,
+                            [x, v],
+                            &delay_states,
+                            inputs[0],
+                            params,
+                            CommandDelay::Pade(order),
+                        )
+                        .map(|x| Box::new(x) as Box<dyn Element>),
+                    }
                 }))
             }
             ComponentSpec::ReliefValve {

@@ -58,6 +58,10 @@ pub struct SpoolSpec {
     /// Transport delay of the command, ms.
     #[serde(default)]
     pub delay_ms: f64,
+    /// Padé order (1 or 2) of the delay, whose states become unknowns
+    /// (seed 003 proportional valve); absent: the command is shifted exactly.
+    #[serde(default)]
+    pub pade_order: Option<usize>,
     /// Saturation of the relative command, lower end.
     #[serde(default = "minus_one")]
     pub min: f64,
@@ -72,6 +76,7 @@ impl Default for SpoolSpec {
             natural_frequency_hz: default_spool_hz(),
             damping_ratio: default_spool_zeta(),
             delay_ms: 0.0,
+            pade_order: None,
             min: -1.0,
             max: 1.0,
         }

@@ -93,3 +93,63 @@ fn syntax_errors_name_line_and_column() {
     let err = Machine::from_text(unknown_field, Format::Toml).unwrap_err().to_string();
     assert!(err.contains("colour") && err.contains("line 2"), "{err}");
 }
+
+const BROKEN_SWITCHES: &str = r#"
+name = "broken-switches"
+
+[fluid]
+density_kg_m3 = 870.0
+bulk_modulus_mpa = 1500.0
+viscosity_cst = 46.0
+
+[[inputs]]
+id = "cmd"
+unit = "frac"
+scenario = { kind = "constant", value = 1.0 }
+
+[[hydraulics.nodes]]
+id = "a"
+volume_l = 1.0
+
+[[hydraulics.nodes]]
+id = "b"
+volume_l = 1.0
+
+[[hydraulics.components]]
+type = "orifice"
+id = "switched"
+from = "a"
+to = "b"
+diameter_mm = 2.0
+switch = "missing"
+
+[[hydraulics.components]]
+type = "orifice"
+id = "both"
+from = "a"
+to = "b"
+diameter_mm = 2.0
+opening = "cmd"
+switch = "missing"
+
+[[limit_switches]]
+id = "ls"
+cylinder = "nope"
+on_above_mm = 100.0
+"#;
+
+/// A limit switch on a missing cylinder, an orifice naming a missing switch
+/// and one given both an opening input and a switch are each reported.
+#[test]
+fn limit_switch_faults_name_the_switch_and_the_orifice() {
+    let text = Machine::from_text(BROKEN_SWITCHES, Format::Toml)
+        .unwrap_err()
+        .to_string();
+    for expected in [
+        "limit_switches[0] (ls): cylinder refers to cylinder \"nope\", which does not exist",
+        "hydraulics.components[0] (orifice switched): switch refers to limit switch \"missing\", which does not exist",
+        "hydraulics.components[1] (orifice both): give either opening or switch, not both",
+    ] {
+        assert!(text.contains(expected), "missing fault {expected:?} in\n{text}");
+    }
+}
