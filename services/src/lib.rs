@@ -2,4 +2,5 @@
 //! HTTP API, store and jobs). No physics here: that is `hydrotwin-core`.
 
 pub mod cli;
+pub mod recording;
 pub mod telemetry;

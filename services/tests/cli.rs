@@ -536,3 +536,95 @@ fn statics_and_modes_of_the_example_cantilever() {
         "{f:?}"
     );
 }
+
+/// The built-in names, from `hydrotwin machines`.
+fn builtin_names() -> Vec<String> {
+    let o = hydrotwin(&["machines"], None);
+    assert!(o.status.success());
+    String::from_utf8(o.stdout)
+        .unwrap()
+        .lines()
+        .filter_map(|l| l.split_whitespace().next().map(str::to_string))
+        .collect()
+}
+
+/// `machine show NAME` prints every built-in's file byte for byte; the
+/// printed cmm-lift, saved as a file, loads and gives the same static
+/// equilibrium as the built-in (identical JSON); an unknown name lists the
+/// built-ins.
+#[test]
+fn machine_show_is_verbatim_and_round_trips_through_the_loader() {
+    let names = builtin_names();
+    assert!(names.len() >= 4 && names.iter().any(|n| n == "cmm-lift"), "{names:?}");
+    for name in &names {
+        let o = hydrotwin(&["machine", "show", name], None);
+        assert!(o.status.success(), "{name}");
+        let text = hydrotwin_core::machine::builtin::find(name).unwrap().text;
+        assert_eq!(String::from_utf8(o.stdout).unwrap(), text, "{name}");
+    }
+    let shown = hydrotwin(&["machine", "show", "cmm-lift"], None);
+    let path = file("show", "my-lift.toml", std::str::from_utf8(&shown.stdout).unwrap());
+    let from_file = json(&hydrotwin(&["statics", "--machine", path.to_str().unwrap()], None));
+    let built_in = json(&hydrotwin(&["statics", "--machine", "cmm-lift"], None));
+    assert_eq!(from_file, built_in);
+
+    let e = error_line(&hydrotwin(&["machine", "show", "no-such"], None));
+    assert!(e.contains("no built-in machine no-such"), "{e}");
+    for name in &names {
+        assert!(e.contains(name.as_str()), "{e}");
+    }
+}
+
+/// `simulate --rrd` writes a Rerun recording next to the CSV: a valid RRD
+/// stream (read back with Rerun's decoder) with the beams, the cylinder,
+/// the nodes, the chamber pressures, the hot-spot stresses and the valve
+/// events, and one frame per CSV row; stderr (not a terminal) stays empty,
+/// so no progress is drawn.
+#[test]
+fn simulate_rrd_writes_a_rerun_recording_of_the_run() {
+    let dir = file("rrd", "placeholder", "");
+    let dir = dir.parent().unwrap();
+    let out = dir.join("run.csv");
+    let rrd = dir.join("run.rrd");
+    let o = hydrotwin(
+        &[
+            "simulate",
+            "--machine",
+            "cmm-lift",
+            "--t-end",
+            "0.2",
+            "--out",
+            out.to_str().unwrap(),
+            "--rrd",
+            rrd.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert!(o.stderr.is_empty(), "{}", String::from_utf8_lossy(&o.stderr));
+    let summary = json(&o);
+    assert_eq!(summary["rrd"].as_str(), rrd.to_str());
+    let rows = std::fs::read_to_string(&out).unwrap().lines().count() - 1;
+    assert_eq!(summary["rows"].as_u64(), Some(rows as u64));
+    let bytes = std::fs::read(&rrd).unwrap();
+    assert!(hydrotwin_service::recording::has_rrd_magic(&bytes));
+    let recording = hydrotwin_service::recording::read_summary(&bytes).unwrap();
+    let paths: Vec<&str> = recording.entities.keys().map(String::as_str).collect();
+    for path in [
+        "structure/beams",
+        "structure/cylinders",
+        "structure/nodes",
+        "stress/lift-lug-weld_mpa",
+        "events",
+    ] {
+        assert!(paths.contains(&path), "{path} missing from {paths:?}");
+    }
+    assert!(
+        paths.iter().any(|p| p.starts_with("pressures/") && p.ends_with("_bar")),
+        "{paths:?}"
+    );
+    assert!(paths.iter().any(|p| p.starts_with("flows/")), "{paths:?}");
+    assert!(paths.iter().any(|p| p.starts_with("strokes/")), "{paths:?}");
+    for path in ["structure/beams", "structure/cylinders", "stress/lift-lug-weld_mpa"] {
+        assert_eq!(recording.entities[path].times_s.len(), rows, "{path}");
+    }
+}

@@ -6,7 +6,7 @@ use hydrotwin_core::machine::{MachineDescription, builtin};
 /// What `hydrotwin machine` does.
 #[derive(Debug, Subcommand)]
 pub enum MachineCommand {
-    /// Print a built-in machine's description file, to copy and edit.
+    /// Print a built-in machine's description file verbatim, to copy and edit.
     Show(ShowArgs),
     /// Print the JSON Schema of machine description files.
     Schema,
@@ -32,7 +32,8 @@ pub fn list() -> String {
 pub fn run(command: &MachineCommand) -> anyhow::Result<String> {
     match command {
         MachineCommand::Show(args) => match builtin::find(&args.name) {
-            Some(b) => Ok(b.text.trim_end().to_string()),
+            // the text verbatim: `main` prints it with one line end, the one the file ends with
+            Some(b) => Ok(b.text.strip_suffix('\n').unwrap_or(b.text).to_string()),
             None => anyhow::bail!(
                 "no built-in machine {} (built-ins: {})",
                 args.name,

@@ -6,6 +6,7 @@ mod input;
 mod machine_arg;
 mod machines;
 mod modes;
+mod progress;
 mod rainflow;
 mod simulate;
 mod statics;

@@ -1,8 +1,9 @@
-//! `hydrotwin simulate --machine NAME|FILE [--input SIGNALS.csv] --out OUT.csv`:
+//! `hydrotwin simulate --machine NAME|FILE [--input SIGNALS.csv] --out OUT.csv [--rrd RUN.rrd]`:
 //! runs the machine from its static equilibrium over its scenario or over
 //! recorded signals (`hydrotwin_core::twin::run`), writes the requested
-//! quantities as CSV (time_s plus columns named with their units) and
-//! prints a JSON summary.
+//! quantities as CSV (time_s plus columns named with their units),
+//! optionally a Rerun recording of the run (docs/recordings.md), and
+//! prints a JSON summary. A long run shows its progress on a terminal.
 
 use std::io::Write;
 
@@ -12,6 +13,8 @@ use hydrotwin_core::twin::{self, RunOptions};
 use serde_json::json;
 
 use super::machine_arg::load_machine;
+use super::progress::TerminalProgress;
+use crate::recording::{RecordingData, RecordingOptions, UpAxis, save_rrd};
 use crate::telemetry::{DutyCycleFile, read_table};
 
 /// Arguments of `hydrotwin simulate`.
@@ -34,6 +37,10 @@ pub struct SimulateArgs {
     /// Comma-separated output columns (default: all; an unknown name lists them).
     #[arg(long, value_delimiter = ',')]
     pub outputs: Option<Vec<String>>,
+    /// Also write a Rerun recording of the run (deformed structure, cylinders,
+    /// pressures, flows, strokes, stresses, valve events); open it with `rerun RUN.rrd`.
+    #[arg(long)]
+    pub rrd: Option<String>,
 }
 
 fn read_duty_cycle(path: &str) -> anyhow::Result<DutyCycleFile> {
@@ -72,13 +79,15 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<String> {
         t_end_s: args.t_end,
         ..RunOptions::default()
     };
-    let output =
-        twin::run(&mut machine, duty.as_ref().map(|d| &d.duty), &options, &mut |_| {}).map_err(|e| {
-            match duty.as_ref().and_then(|d| d.locate(&e)) {
-                Some(located) => anyhow!(located),
-                None => anyhow!(e),
-            }
-        })?;
+    let mut progress = TerminalProgress::new(&machine.description.name);
+    let output = twin::run(&mut machine, duty.as_ref().map(|d| &d.duty), &options, &mut |p| {
+        progress.update(p)
+    })
+    .map_err(|e| match duty.as_ref().and_then(|d| d.locate(&e)) {
+        Some(located) => anyhow!(located),
+        None => anyhow!(e),
+    })?;
+    drop(progress);
 
     let mut out = std::io::BufWriter::new(
         std::fs::File::create(&args.out).with_context(|| format!("{}: cannot create", args.out))?,
@@ -102,6 +111,19 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<String> {
         writeln!(out, "{line}")?;
     }
     out.flush()?;
+
+    if let Some(path) = &args.rrd {
+        let options = RecordingOptions {
+            up_axis: machine
+                .description
+                .structure
+                .gravity_m_s2
+                .map_or(UpAxis::Y, UpAxis::from_gravity),
+            ..RecordingOptions::default()
+        };
+        let data = RecordingData::from_run(&machine.description.name, &output);
+        save_rrd(std::path::Path::new(path), &data, &options).context("--rrd")?;
+    }
 
     let r = output.report;
     let t_end = output.time_s.last().copied().unwrap_or(0.0);
@@ -133,5 +155,6 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<String> {
             .collect::<serde_json::Map<_, _>>(),
         "events": output.events.iter().map(|(t, e)| json!({"time_s": t, "event": e})).collect::<Vec<_>>(),
         "out": args.out,
+        "rrd": args.rrd,
     }))?)
 }
