@@ -3,19 +3,23 @@
 mod damage;
 mod equilibrium;
 mod input;
+mod keys;
 mod machine_arg;
 mod machines;
 mod modes;
 mod rainflow;
+mod serve;
 mod simulate;
 mod statics;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
 pub use damage::DamageArgs;
+pub use keys::KeysCommand;
 pub use machines::MachineCommand;
 pub use modes::ModesArgs;
 pub use rainflow::RainflowArgs;
+pub use serve::ServeArgs;
 pub use simulate::SimulateArgs;
 pub use statics::StaticsArgs;
 
@@ -44,6 +48,11 @@ pub enum Command {
     /// Show a built-in machine's file, or the schema of machine files.
     #[command(subcommand)]
     Machine(MachineCommand),
+    /// Manage API keys of the service.
+    #[command(subcommand)]
+    Keys(KeysCommand),
+    /// Run the HTTP service (until SIGTERM or ctrl-c).
+    Serve(ServeArgs),
 }
 
 /// Output format.
@@ -63,5 +72,7 @@ pub fn run(cli: Cli) -> anyhow::Result<String> {
         Command::Modes(args) => modes::run(&args),
         Command::Machines => Ok(machines::list()),
         Command::Machine(command) => machines::run(&command),
+        Command::Keys(command) => keys::run(&command),
+        Command::Serve(args) => serve::run(&args),
     }
 }

@@ -1,0 +1,99 @@
+//! /api/v1/assets: a tenant's physical machines.
+
+use axum::Json;
+use axum::extract::{Path, State};
+use axum::http::StatusCode;
+use hydrotwin_core::fatigue::CivilDate;
+
+use crate::machine_source::resolve_machine;
+use crate::server::auth::Authed;
+use crate::server::{ApiError, AppState};
+use crate::store::{Asset, NewAsset};
+
+/// Checks an asset's fields; errors name the field.
+async fn check(state: &AppState, tenant: &str, new: &NewAsset) -> Result<(), ApiError> {
+    if resolve_machine(&state.store, tenant, &new.machine).await?.is_none() {
+        return Err(ApiError::invalid(format!("machine: no machine {}", new.machine)));
+    }
+    if CivilDate::parse(&new.commissioned).is_none() {
+        return Err(ApiError::invalid(format!(
+            "commissioned: `{}` is not a date YYYY-MM-DD",
+            new.commissioned
+        )));
+    }
+    if !(new.prior_damage.is_finite() && new.prior_damage >= 0.0) {
+        return Err(ApiError::invalid("prior_damage: must be finite and >= 0"));
+    }
+    if !(new.allowed_damage.is_finite() && new.allowed_damage > 0.0) {
+        return Err(ApiError::invalid("allowed_damage: must be finite and > 0"));
+    }
+    if !(new.hours_per_day > 0.0 && new.hours_per_day <= 24.0) {
+        return Err(ApiError::invalid("hours_per_day: must be in (0, 24]"));
+    }
+    Ok(())
+}
+
+#[utoipa::path(get, path = "/api/v1/assets", responses((status = 200, body = Vec<Asset>)))]
+pub async fn list(State(state): State<AppState>, Authed(tenant): Authed) -> Result<Json<Vec<Asset>>, ApiError> {
+    Ok(Json(state.store.assets(&tenant.id).await?))
+}
+
+#[utoipa::path(post, path = "/api/v1/assets", request_body = NewAsset,
+    responses((status = 201, body = Asset), (status = 422, body = crate::server::ErrorBody)))]
+pub async fn create(
+    State(state): State<AppState>,
+    Authed(tenant): Authed,
+    Json(new): Json<NewAsset>,
+) -> Result<(StatusCode, Json<Asset>), ApiError> {
+    check(&state, &tenant.id, &new).await?;
+    Ok((
+        StatusCode::CREATED,
+        Json(state.store.create_asset(&tenant.id, &new).await?),
+    ))
+}
+
+#[utoipa::path(get, path = "/api/v1/assets/{id}", params(("id" = String, Path)),
+    responses((status = 200, body = Asset), (status = 404, body = crate::server::ErrorBody)))]
+pub async fn get_one(
+    State(state): State<AppState>,
+    Authed(tenant): Authed,
+    Path(id): Path<String>,
+) -> Result<Json<Asset>, ApiError> {
+    let asset = state.store.asset(&tenant.id, &id).await?;
+    asset
+        .map(Json)
+        .ok_or_else(|| ApiError::not_found(format!("asset {id}")))
+}
+
+#[utoipa::path(put, path = "/api/v1/assets/{id}", params(("id" = String, Path)), request_body = NewAsset,
+    responses((status = 200, body = Asset), (status = 404, body = crate::server::ErrorBody)))]
+pub async fn update(
+    State(state): State<AppState>,
+    Authed(tenant): Authed,
+    Path(id): Path<String>,
+    Json(new): Json<NewAsset>,
+) -> Result<Json<Asset>, ApiError> {
+    if state.store.asset(&tenant.id, &id).await?.is_none() {
+        return Err(ApiError::not_found(format!("asset {id}")));
+    }
+    check(&state, &tenant.id, &new).await?;
+    state.store.update_asset(&tenant.id, &id, &new).await?;
+    let asset = state.store.asset(&tenant.id, &id).await?;
+    asset
+        .map(Json)
+        .ok_or_else(|| ApiError::not_found(format!("asset {id}")))
+}
+
+#[utoipa::path(delete, path = "/api/v1/assets/{id}", params(("id" = String, Path)),
+    responses((status = 204), (status = 404, body = crate::server::ErrorBody)))]
+pub async fn delete(
+    State(state): State<AppState>,
+    Authed(tenant): Authed,
+    Path(id): Path<String>,
+) -> Result<StatusCode, ApiError> {
+    if state.store.delete_asset(&tenant.id, &id).await? {
+        Ok(StatusCode::NO_CONTENT)
+    } else {
+        Err(ApiError::not_found(format!("asset {id}")))
+    }
+}

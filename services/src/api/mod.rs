@@ -1,0 +1,39 @@
+//! The JSON API under /api/v1 (one file per resource); OpenAPI document at
+//! /api/v1/openapi.json.
+
+mod assets;
+mod duty_cycles;
+mod life;
+mod machines;
+mod openapi;
+mod rainflow;
+mod runs;
+mod series;
+pub mod upload;
+
+use axum::Router;
+use axum::routing::{get, post};
+
+use crate::server::AppState;
+
+pub use openapi::ApiDoc;
+
+/// The /api/v1 routes.
+pub fn routes() -> Router<AppState> {
+    Router::new()
+        .route("/openapi.json", get(openapi::openapi_json))
+        .route("/machines", get(machines::list).post(machines::upload))
+        .route("/machines/{name}", get(machines::get_one))
+        .route("/assets", get(assets::list).post(assets::create))
+        .route(
+            "/assets/{id}",
+            get(assets::get_one).put(assets::update).delete(assets::delete),
+        )
+        .route("/assets/{id}/duty-cycles", post(duty_cycles::upload))
+        .route("/assets/{id}/runs", get(runs::list_of_asset))
+        .route("/assets/{id}/life", get(life::life))
+        .route("/runs/{id}", get(runs::get_one))
+        .route("/runs/{id}/series", get(series::names))
+        .route("/runs/{id}/series/{hot_spot}", get(series::series))
+        .route("/runs/{id}/rainflow/{hot_spot}", get(rainflow::rainflow))
+}

@@ -1,0 +1,36 @@
+//! The OpenAPI document of /api/v1 (utoipa), served at /api/v1/openapi.json.
+
+use axum::Json;
+use utoipa::OpenApi;
+
+#[derive(OpenApi)]
+#[openapi(
+    info(
+        title = "Hydrotwin service",
+        description = "Telemetry in; stress series, rainflow counts and remaining life out. \
+        Every call needs `Authorization: Bearer KEY`; errors are `{\"error\": CODE, \"message\": TEXT}`."
+    ),
+    paths(
+        super::machines::list,
+        super::machines::upload,
+        super::machines::get_one,
+        super::assets::list,
+        super::assets::create,
+        super::assets::get_one,
+        super::assets::update,
+        super::assets::delete,
+        super::duty_cycles::upload,
+        super::runs::get_one,
+        super::runs::list_of_asset,
+        super::series::names,
+        super::series::series,
+        super::rainflow::rainflow,
+        super::life::life,
+    ),
+    components(schemas(crate::server::ErrorBody))
+)]
+pub struct ApiDoc;
+
+pub async fn openapi_json() -> Json<utoipa::openapi::OpenApi> {
+    Json(ApiDoc::openapi())
+}

@@ -1,0 +1,94 @@
+//! GET /api/v1/runs/{id}/rainflow/{hot_spot}: the rainflow range-mean matrix
+//! and range histogram of a run's hot-spot stress (ASTM E1049-85, closed
+//! cycles plus the residue as half cycles), MPa.
+
+use axum::Json;
+use axum::extract::{Path, Query, State};
+use hydrotwin_core::fatigue::{Bins, Cycle, RainflowCounter, RangeHistogram, RangeMeanMatrix};
+use serde::{Deserialize, Serialize};
+
+use super::runs::tenant_run;
+use crate::jobs::HYSTERESIS_MPA;
+use crate::server::auth::Authed;
+use crate::server::{ApiError, AppState};
+
+#[derive(Clone, Debug, Default, Deserialize, utoipa::IntoParams)]
+pub struct RainflowQuery {
+    /// Range bins (default 20).
+    pub range_bins: Option<usize>,
+    /// Mean bins (default 10).
+    pub mean_bins: Option<usize>,
+}
+
+/// Matrix and histogram of one hot spot in one run.
+#[derive(Clone, Debug, Serialize, Deserialize, utoipa::ToSchema)]
+pub struct RainflowView {
+    pub run_id: String,
+    pub hot_spot: String,
+    /// Total cycle count (half cycles as 0.5).
+    pub cycles: f64,
+    pub range_edges_mpa: Vec<f64>,
+    pub histogram: Vec<f64>,
+    pub mean_edges_mpa: Vec<f64>,
+    /// Counts, row per range bin, column per mean bin.
+    pub matrix: Vec<Vec<f64>>,
+}
+
+/// Every cycle of a stress history (MPa), residue included.
+pub fn cycles_of(stress_mpa: &[f64]) -> Result<Vec<Cycle>, String> {
+    let mut counter = RainflowCounter::new(HYSTERESIS_MPA).map_err(|e| e.to_string())?;
+    let mut cycles = Vec::new();
+    counter
+        .feed(stress_mpa, &mut |c: &Cycle| cycles.push(*c))
+        .map_err(|e| e.to_string())?;
+    counter.residue_cycles(&mut |c: &Cycle| cycles.push(*c));
+    Ok(cycles)
+}
+
+#[utoipa::path(get, path = "/api/v1/runs/{id}/rainflow/{hot_spot}",
+    params(("id" = String, Path), ("hot_spot" = String, Path), RainflowQuery),
+    responses((status = 200, body = RainflowView), (status = 404, body = crate::server::ErrorBody)))]
+pub async fn rainflow(
+    State(state): State<AppState>,
+    Authed(tenant): Authed,
+    Path((id, hot_spot)): Path<(String, String)>,
+    Query(query): Query<RainflowQuery>,
+) -> Result<Json<RainflowView>, ApiError> {
+    tenant_run(&state, &tenant.id, &id).await?;
+    let stress = state
+        .store
+        .series(&id, &format!("hs:{hot_spot}"))
+        .await?
+        .ok_or_else(|| ApiError::not_found(format!("hot spot {hot_spot} in run {id}")))?;
+    let nr = query.range_bins.unwrap_or(20).clamp(1, 200);
+    let nm = query.mean_bins.unwrap_or(10).clamp(1, 200);
+    let mpa: Vec<f64> = stress.iter().map(|s| s * 1e-6).collect();
+    let cycles = cycles_of(&mpa).map_err(ApiError::internal)?;
+    let max_range = cycles.iter().map(|c| c.range).fold(0.0, f64::max);
+    let (lo, hi) = mpa
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), s| (a.min(*s), b.max(*s)));
+    let top = if max_range > 0.0 { max_range * (1.0 + 1e-9) } else { 1.0 };
+    let (mlo, mhi) = if hi > lo {
+        (lo, hi + (hi - lo) * 1e-9)
+    } else {
+        (lo - 1.0, lo + 1.0)
+    };
+    let bins = |a: f64, b: f64, n: usize| Bins::uniform(a, b, n).map_err(|e| ApiError::internal(e.to_string()));
+    let mut histogram = RangeHistogram::new(bins(0.0, top, nr)?);
+    let mut matrix = RangeMeanMatrix::new(bins(0.0, top, nr)?, bins(mlo, mhi, nm)?);
+    for c in &cycles {
+        use hydrotwin_core::fatigue::CycleSink;
+        histogram.cycle(c);
+        matrix.cycle(c);
+    }
+    Ok(Json(RainflowView {
+        run_id: id,
+        hot_spot,
+        cycles: cycles.iter().map(|c| c.count).sum(),
+        range_edges_mpa: histogram.bins.edges().to_vec(),
+        histogram: histogram.counts.clone(),
+        mean_edges_mpa: matrix.mean_bins.edges().to_vec(),
+        matrix: (0..nr).map(|i| (0..nm).map(|j| matrix.count(i, j)).collect()).collect(),
+    }))
+}

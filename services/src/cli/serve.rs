@@ -1,0 +1,76 @@
+//! `hydrotwin serve [--addr HOST:PORT] [--database URL]`: the HTTP service.
+
+use std::time::Duration;
+
+use clap::Args;
+
+use crate::server::{ServeConfig, UploadLimits, serve};
+use crate::store::DEFAULT_DATABASE;
+
+#[derive(Debug, Args)]
+pub struct ServeArgs {
+    /// Address to listen on (port 0: any free port; the bound address is printed).
+    #[arg(long, default_value = "127.0.0.1:8080")]
+    pub addr: String,
+    /// Database URL (`sqlite://FILE` or `postgres://...`).
+    #[arg(long, default_value = DEFAULT_DATABASE)]
+    pub database: String,
+    /// Runs at a time (default: the CPU count).
+    #[arg(long)]
+    pub workers: Option<usize>,
+    /// Wall-clock limit of one run, s.
+    #[arg(long, default_value_t = 600.0)]
+    pub run_wall_time_s: f64,
+    /// Seed a demo tenant (its new key is printed), an asset of each built-in
+    /// machine and a recorded duty cycle.
+    #[arg(long)]
+    pub demo: bool,
+    /// Serve the API only, run no jobs (another replica on the same database runs them).
+    #[arg(long)]
+    pub api_only: bool,
+    /// Largest request body, bytes.
+    #[arg(long, default_value_t = 32 * 1024 * 1024)]
+    pub max_body_bytes: usize,
+}
+
+pub fn run(args: &ServeArgs) -> anyhow::Result<String> {
+    let _ = tracing_subscriber::fmt()
+        .with_env_filter(
+            tracing_subscriber::EnvFilter::try_from_default_env()
+                .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("info,sqlx=warn")),
+        )
+        .with_writer(std::io::stderr)
+        .try_init();
+    if !(args.run_wall_time_s.is_finite() && args.run_wall_time_s > 0.0) {
+        anyhow::bail!("--run-wall-time-s must be positive");
+    }
+    let workers = if args.api_only {
+        0
+    } else {
+        args.workers
+            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+            .max(1)
+    };
+    let config = ServeConfig {
+        addr: args.addr.clone(),
+        database: args.database.clone(),
+        workers,
+        run_wall_time: Some(Duration::from_secs_f64(args.run_wall_time_s)),
+        limits: UploadLimits {
+            max_body_bytes: args.max_body_bytes,
+            ..UploadLimits::default()
+        },
+        demo: args.demo,
+    };
+    let runtime = tokio::runtime::Runtime::new()?;
+    runtime.block_on(serve(config, |addr, demo_key| {
+        use std::io::Write;
+        println!("listening on http://{addr}");
+        if let Some(key) = demo_key {
+            println!("demo tenant key: {key}");
+            println!("try: curl -H 'Authorization: Bearer {key}' http://{addr}/api/v1/assets");
+        }
+        let _ = std::io::stdout().flush();
+    }))?;
+    Ok("stopped".into())
+}

@@ -1,0 +1,14 @@
+//! Jobs: every accepted duty cycle is a persisted run; a worker pool bounded
+//! by the CPU count claims queued runs and simulates them on blocking
+//! threads; fatigue per asset and hot spot is carried across duty cycles in
+//! time order.
+
+mod execute;
+mod fatigue;
+mod summary;
+mod worker;
+
+pub use execute::{RunLimits, execute_run};
+pub use fatigue::{HYSTERESIS_MPA, HotSpotLife, LIFE_WINDOW_HOURS, asset_life, count_run_into_asset};
+pub use summary::{HotSpotSummary, RunSummary, SensorSummary};
+pub use worker::{Jobs, Metrics, RUN_BUCKETS_S};

@@ -1,0 +1,66 @@
+//! `hydrotwin serve --demo`: a demo tenant with a new key, one asset of each
+//! built-in machine and a recorded duty cycle (tests/data) queued for each
+//! asset whose machine knows its channels, so the first start shows numbers.
+
+use hydrotwin_core::machine::builtin;
+
+use crate::api::upload::{parse_csv, validate};
+use crate::machine_source::resolve_machine;
+use crate::server::{AppState, UploadLimits};
+use crate::store::{NewAsset, NewDutyCycle, StoreError};
+
+/// Name of the demo tenant.
+pub const DEMO_TENANT: &str = "demo";
+
+/// The recorded duty cycle of the demo (made by running cmm-lift, see tests/data/README.md).
+const DEMO_DUTY_CYCLE: &str = include_str!("../../../tests/data/cmm-lift-duty-1.csv");
+
+/// Seeds the demo (assets only once) and returns a new demo key.
+pub async fn seed_demo(state: &AppState) -> Result<String, StoreError> {
+    let (tenant, key) = state.store.create_key(DEMO_TENANT).await?;
+    if !state.store.assets(&tenant.id).await?.is_empty() {
+        return Ok(key);
+    }
+    let parsed = parse_csv(DEMO_DUTY_CYCLE.as_bytes()).map_err(|e| StoreError::corrupt("demo duty cycle", e))?;
+    for (k, b) in builtin::BUILTINS.iter().enumerate() {
+        let asset = state
+            .store
+            .create_asset(
+                &tenant.id,
+                &NewAsset {
+                    machine: b.name.to_string(),
+                    serial: format!("DEMO-{:03}", k + 1),
+                    commissioned: "2024-06-01".into(),
+                    prior_damage: 0.0,
+                    allowed_damage: 1.0,
+                    hours_per_day: 8.0,
+                },
+            )
+            .await?;
+        let Some(text) = resolve_machine(&state.store, &tenant.id, b.name).await? else {
+            continue;
+        };
+        let duty = parsed.duty.clone();
+        let fits = tokio::task::spawn_blocking(move || {
+            text.build()
+                .and_then(|m| validate(&duty, &m, &UploadLimits::default()))
+                .is_ok()
+        })
+        .await
+        .unwrap_or(false);
+        if fits {
+            state
+                .store
+                .accept_duty_cycle(&NewDutyCycle {
+                    tenant: &tenant.id,
+                    asset: &asset.id,
+                    start_s: parsed.start_s.unwrap_or(0.0),
+                    duty: &parsed.duty,
+                    idempotency_key: None,
+                })
+                .await?;
+        }
+    }
+    state.jobs.wake();
+    Ok(key)
+}

@@ -1,0 +1,146 @@
+//! `hydrotwin serve`: the HTTP service (axum on tokio). Structured logs
+//! (tracing), Bearer-key auth per tenant, JSON errors for every 4xx/5xx,
+//! a request body limit, and a graceful shutdown on SIGTERM or ctrl-c that
+//! finishes the requests in flight and leaves unfinished runs to resume.
+
+pub mod auth;
+pub mod demo;
+pub mod error;
+mod json_errors;
+pub mod metrics;
+pub mod state;
+
+use std::net::SocketAddr;
+use std::sync::Arc;
+use std::time::Duration;
+
+use axum::Router;
+use axum::extract::DefaultBodyLimit;
+use axum::routing::get;
+use tokio::sync::watch;
+
+pub use error::{ApiError, ErrorBody};
+pub use state::{AppState, UploadLimits};
+
+use crate::jobs::{Jobs, Metrics, RunLimits};
+use crate::store::Store;
+
+/// Settings of `hydrotwin serve`.
+#[derive(Clone, Debug)]
+pub struct ServeConfig {
+    pub addr: String,
+    pub database: String,
+    /// Runs at a time; 0 runs no jobs in this process.
+    pub workers: usize,
+    pub run_wall_time: Option<Duration>,
+    pub limits: UploadLimits,
+    /// Seed the demo tenant, assets and a processed duty cycle.
+    pub demo: bool,
+}
+
+/// The router of the whole service on `state`.
+pub fn router(state: AppState) -> Router {
+    let body_limit = state.limits.max_body_bytes;
+    Router::new()
+        .nest("/api/v1", crate::api::routes())
+        .route("/healthz", get(healthz))
+        .route("/metrics", get(metrics::metrics))
+        .fallback(fallback)
+        .layer(DefaultBodyLimit::max(body_limit))
+        .layer(axum::middleware::map_response(json_errors::json_errors))
+        .layer(axum::middleware::from_fn_with_state(
+            state.clone(),
+            metrics::count_requests,
+        ))
+        .layer(tower_http::trace::TraceLayer::new_for_http())
+        .with_state(state)
+}
+
+async fn healthz(axum::extract::State(state): axum::extract::State<AppState>) -> Result<&'static str, ApiError> {
+    sqlx::query("SELECT 1")
+        .execute(state.store.pool())
+        .await
+        .map_err(crate::store::StoreError::from)?;
+    Ok("ok")
+}
+
+async fn fallback(uri: axum::http::Uri) -> ApiError {
+    ApiError::new(
+        axum::http::StatusCode::NOT_FOUND,
+        "not_found",
+        format!("no route {}", uri.path()),
+    )
+}
+
+/// The state of a service on `store`.
+pub fn app_state(store: Store, workers: usize, run_wall_time: Option<Duration>, limits: UploadLimits) -> AppState {
+    let metrics = Arc::new(Metrics::default());
+    let jobs = Jobs::new(
+        store.clone(),
+        metrics.clone(),
+        RunLimits {
+            wall_time: run_wall_time,
+        },
+        workers,
+    );
+    AppState {
+        store,
+        jobs,
+        metrics,
+        limits,
+    }
+}
+
+/// Runs the service until SIGTERM or ctrl-c. `ready` is told the bound
+/// address and, with `demo`, the demo key.
+pub async fn serve(config: ServeConfig, ready: impl FnOnce(SocketAddr, Option<&str>)) -> anyhow::Result<()> {
+    let store = Store::open(&config.database).await?;
+    let state = app_state(store.clone(), config.workers, config.run_wall_time, config.limits);
+    let (stop_tx, stop_rx) = watch::channel(false);
+    let pool = match config.workers {
+        0 => None,
+        _ => Some(state.jobs.start(stop_rx).await?),
+    };
+    let listener = tokio::net::TcpListener::bind(&config.addr)
+        .await
+        .map_err(|e| anyhow::anyhow!("cannot listen on {}: {e}", config.addr))?;
+    let addr = listener.local_addr()?;
+    tracing::info!(%addr, database = %config.database, workers = config.workers, "serving");
+    let demo_key = match config.demo {
+        true => Some(demo::seed_demo(&state).await?),
+        false => None,
+    };
+    ready(addr, demo_key.as_deref());
+    axum::serve(listener, router(state))
+        .with_graceful_shutdown(shutdown_signal())
+        .await?;
+    tracing::info!("requests finished; stopping");
+    let _ = stop_tx.send(true);
+    if let Some(pool) = pool {
+        let _ = tokio::time::timeout(Duration::from_secs(2), pool).await;
+    }
+    store.close().await;
+    Ok(())
+}
+
+async fn shutdown_signal() {
+    let ctrl_c = async {
+        let _ = tokio::signal::ctrl_c().await;
+    };
+    #[cfg(unix)]
+    let term = async {
+        match tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate()) {
+            Ok(mut s) => {
+                s.recv().await;
+            }
+            Err(_) => std::future::pending::<()>().await,
+        }
+    };
+    #[cfg(not(unix))]
+    let term = std::future::pending::<()>();
+    tokio::select! {
+        _ = ctrl_c => {}
+        _ = term => {}
+    }
+    tracing::info!("shutdown requested");
+}

@@ -1,0 +1,146 @@
+//! Assets: physical machines of a tenant.
+
+use serde::{Deserialize, Serialize};
+use sqlx::any::AnyRow;
+use sqlx::{AssertSqlSafe, Row};
+
+use super::{Store, StoreError, new_id, now_ms};
+
+/// What a client gives to create or replace an asset.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
+pub struct NewAsset {
+    /// Built-in or uploaded machine name.
+    pub machine: String,
+    pub serial: String,
+    /// Commissioning date, YYYY-MM-DD.
+    pub commissioned: String,
+    /// Damage before the service tracked it (Miner sum), default 0.
+    #[serde(default)]
+    pub prior_damage: f64,
+    /// Allowed Miner sum, default 1.
+    #[serde(default = "one")]
+    pub allowed_damage: f64,
+    /// Planned operating hours per calendar day, default 8.
+    #[serde(default = "eight")]
+    pub hours_per_day: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+fn eight() -> f64 {
+    8.0
+}
+
+/// A stored asset.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
+pub struct Asset {
+    pub id: String,
+    #[serde(flatten)]
+    pub fields: NewAsset,
+    pub created_ms: i64,
+}
+
+const COLUMNS: &str = "id, machine, serial, commissioned, prior_damage, allowed_damage, hours_per_day, created_ms";
+
+fn asset(r: &AnyRow) -> Asset {
+    Asset {
+        id: r.get(0),
+        fields: NewAsset {
+            machine: r.get(1),
+            serial: r.get(2),
+            commissioned: r.get(3),
+            prior_damage: r.get(4),
+            allowed_damage: r.get(5),
+            hours_per_day: r.get(6),
+        },
+        created_ms: r.get(7),
+    }
+}
+
+impl Store {
+    pub async fn create_asset(&self, tenant: &str, new: &NewAsset) -> Result<Asset, StoreError> {
+        let id = new_id();
+        sqlx::query(
+            "INSERT INTO assets (id, tenant_id, machine, serial, commissioned, prior_damage, allowed_damage, \
+             hours_per_day, created_ms) VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9)",
+        )
+        .bind(&id)
+        .bind(tenant)
+        .bind(&new.machine)
+        .bind(&new.serial)
+        .bind(&new.commissioned)
+        .bind(new.prior_damage)
+        .bind(new.allowed_damage)
+        .bind(new.hours_per_day)
+        .bind(now_ms())
+        .execute(&self.pool)
+        .await?;
+        self.asset(tenant, &id)
+            .await?
+            .ok_or_else(|| StoreError::Conflict(format!("asset {id} vanished")))
+    }
+
+    /// The tenant's asset (`None` also when it is another tenant's).
+    pub async fn asset(&self, tenant: &str, id: &str) -> Result<Option<Asset>, StoreError> {
+        let row = sqlx::query(AssertSqlSafe(format!(
+            "SELECT {COLUMNS} FROM assets WHERE tenant_id = $1 AND id = $2"
+        )))
+        .bind(tenant)
+        .bind(id)
+        .fetch_optional(&self.pool)
+        .await?;
+        Ok(row.as_ref().map(asset))
+    }
+
+    /// An asset by id, whatever its tenant (for the job worker).
+    pub async fn asset_by_id(&self, id: &str) -> Result<Option<(String, Asset)>, StoreError> {
+        let row = sqlx::query(AssertSqlSafe(format!(
+            "SELECT {COLUMNS}, tenant_id FROM assets WHERE id = $1"
+        )))
+        .bind(id)
+        .fetch_optional(&self.pool)
+        .await?;
+        Ok(row.as_ref().map(|r| (r.get(8), asset(r))))
+    }
+
+    pub async fn assets(&self, tenant: &str) -> Result<Vec<Asset>, StoreError> {
+        let rows = sqlx::query(AssertSqlSafe(format!(
+            "SELECT {COLUMNS} FROM assets WHERE tenant_id = $1 ORDER BY created_ms, id"
+        )))
+        .bind(tenant)
+        .fetch_all(&self.pool)
+        .await?;
+        Ok(rows.iter().map(asset).collect())
+    }
+
+    /// Replaces an asset's fields; false when the tenant has no such asset.
+    pub async fn update_asset(&self, tenant: &str, id: &str, new: &NewAsset) -> Result<bool, StoreError> {
+        let done = sqlx::query(
+            "UPDATE assets SET machine = $1, serial = $2, commissioned = $3, prior_damage = $4, allowed_damage = $5, \
+             hours_per_day = $6 WHERE tenant_id = $7 AND id = $8",
+        )
+        .bind(&new.machine)
+        .bind(&new.serial)
+        .bind(&new.commissioned)
+        .bind(new.prior_damage)
+        .bind(new.allowed_damage)
+        .bind(new.hours_per_day)
+        .bind(tenant)
+        .bind(id)
+        .execute(&self.pool)
+        .await?;
+        Ok(done.rows_affected() == 1)
+    }
+
+    /// Deletes an asset with its duty cycles, runs, series and fatigue.
+    pub async fn delete_asset(&self, tenant: &str, id: &str) -> Result<bool, StoreError> {
+        let done = sqlx::query("DELETE FROM assets WHERE tenant_id = $1 AND id = $2")
+            .bind(tenant)
+            .bind(id)
+            .execute(&self.pool)
+            .await?;
+        Ok(done.rows_affected() == 1)
+    }
+}

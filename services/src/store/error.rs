@@ -1,0 +1,26 @@
+//! Store failures.
+
+use thiserror::Error;
+
+#[derive(Debug, Error)]
+pub enum StoreError {
+    #[error("cannot open the database {0}")]
+    Open(String),
+    #[error("database migration failed: {0}")]
+    Migrate(String),
+    #[error("database: {0}")]
+    Database(#[from] sqlx::Error),
+    #[error("stored {what} is corrupt: {message}")]
+    Corrupt { what: String, message: String },
+    #[error("{0}")]
+    Conflict(String),
+}
+
+impl StoreError {
+    pub(crate) fn corrupt(what: impl Into<String>, message: impl std::fmt::Display) -> Self {
+        StoreError::Corrupt {
+            what: what.into(),
+            message: message.to_string(),
+        }
+    }
+}

@@ -1,0 +1,148 @@
+//! Fatigue per asset and hot spot: the saved counter state after the latest
+//! duty cycle in time order, and the damage after each duty cycle.
+
+use hydrotwin_core::fatigue::FatigueState;
+use sqlx::{AssertSqlSafe, Row};
+
+use super::{Store, StoreError};
+
+/// The fatigue of one hot spot of an asset.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FatigueRow {
+    pub hot_spot: String,
+    pub curve: String,
+    pub state: FatigueState,
+    /// Start (epoch s) of the latest duty cycle counted.
+    pub last_start_s: f64,
+    /// Miner damage so far (closed cycles plus the residue), without the asset's prior damage.
+    pub damage: f64,
+    pub cycles: f64,
+}
+
+/// Damage of a hot spot after one duty cycle.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, utoipa::ToSchema)]
+pub struct DamagePoint {
+    pub hot_spot: String,
+    pub run_id: String,
+    /// Start of the duty cycle, epoch s.
+    pub start_s: f64,
+    pub operating_hours: f64,
+    pub damage_increment: f64,
+    pub damage: f64,
+}
+
+impl Store {
+    pub async fn fatigue_rows(&self, asset: &str) -> Result<Vec<FatigueRow>, StoreError> {
+        let rows = sqlx::query(
+            "SELECT hot_spot, curve, state, last_start_s, damage, cycles FROM fatigue_states WHERE asset_id = $1 \
+             ORDER BY hot_spot",
+        )
+        .bind(asset)
+        .fetch_all(&self.pool)
+        .await?;
+        rows.iter()
+            .map(|r| {
+                let text: String = r.get(2);
+                Ok(FatigueRow {
+                    hot_spot: r.get(0),
+                    curve: r.get(1),
+                    state: serde_json::from_str(&text).map_err(|e| StoreError::corrupt("fatigue state", e))?,
+                    last_start_s: r.get(3),
+                    damage: r.get(4),
+                    cycles: r.get(5),
+                })
+            })
+            .collect()
+    }
+
+    /// Saves a hot spot's fatigue after a duty cycle and its damage point, in one transaction.
+    pub async fn save_fatigue(&self, asset: &str, row: &FatigueRow, point: &DamagePoint) -> Result<(), StoreError> {
+        let state = serde_json::to_string(&row.state).map_err(|e| StoreError::corrupt("fatigue state", e))?;
+        let mut tx = self.pool.begin().await?;
+        sqlx::query(
+            "INSERT INTO fatigue_states (asset_id, hot_spot, curve, state, last_start_s, damage, cycles) \
+             VALUES ($1, $2, $3, $4, $5, $6, $7) ON CONFLICT (asset_id, hot_spot) DO UPDATE SET \
+             curve = excluded.curve, state = excluded.state, last_start_s = excluded.last_start_s, \
+             damage = excluded.damage, cycles = excluded.cycles",
+        )
+        .bind(asset)
+        .bind(&row.hot_spot)
+        .bind(&row.curve)
+        .bind(state)
+        .bind(row.last_start_s)
+        .bind(row.damage)
+        .bind(row.cycles)
+        .execute(&mut *tx)
+        .await?;
+        sqlx::query(
+            "INSERT INTO damage_history (asset_id, hot_spot, run_id, start_s, operating_hours, damage_increment, \
+             damage) VALUES ($1, $2, $3, $4, $5, $6, $7) ON CONFLICT (asset_id, hot_spot, run_id) DO UPDATE SET \
+             start_s = excluded.start_s, operating_hours = excluded.operating_hours, \
+             damage_increment = excluded.damage_increment, damage = excluded.damage",
+        )
+        .bind(asset)
+        .bind(&point.hot_spot)
+        .bind(&point.run_id)
+        .bind(point.start_s)
+        .bind(point.operating_hours)
+        .bind(point.damage_increment)
+        .bind(point.damage)
+        .execute(&mut *tx)
+        .await?;
+        tx.commit().await?;
+        Ok(())
+    }
+
+    /// Forgets an asset's fatigue (before recounting its history).
+    pub async fn reset_fatigue(&self, asset: &str) -> Result<(), StoreError> {
+        let mut tx = self.pool.begin().await?;
+        for table in ["fatigue_states", "damage_history"] {
+            sqlx::query(AssertSqlSafe(format!("DELETE FROM {table} WHERE asset_id = $1")))
+                .bind(asset)
+                .execute(&mut *tx)
+                .await?;
+        }
+        tx.commit().await?;
+        Ok(())
+    }
+
+    /// Damage points of an asset, in time order.
+    pub async fn damage_history(&self, asset: &str) -> Result<Vec<DamagePoint>, StoreError> {
+        let rows = sqlx::query(
+            "SELECT hot_spot, run_id, start_s, operating_hours, damage_increment, damage FROM damage_history \
+             WHERE asset_id = $1 ORDER BY start_s, run_id, hot_spot",
+        )
+        .bind(asset)
+        .fetch_all(&self.pool)
+        .await?;
+        Ok(rows
+            .iter()
+            .map(|r| DamagePoint {
+                hot_spot: r.get(0),
+                run_id: r.get(1),
+                start_s: r.get(2),
+                operating_hours: r.get(3),
+                damage_increment: r.get(4),
+                damage: r.get(5),
+            })
+            .collect())
+    }
+
+    /// Finished runs of an asset (and `also`, a run being finished) in duty-cycle
+    /// time order: `(run id, start s, duration s)`.
+    pub async fn done_runs_in_time_order(
+        &self,
+        asset: &str,
+        also: Option<&str>,
+    ) -> Result<Vec<(String, f64, f64)>, StoreError> {
+        let rows = sqlx::query(
+            "SELECT r.id, d.start_s, d.duration_s FROM runs r JOIN duty_cycles d ON d.id = r.duty_cycle_id \
+             WHERE r.asset_id = $1 AND (r.status = 'done' OR r.id = $2) ORDER BY d.start_s, r.id",
+        )
+        .bind(asset)
+        .bind(also.unwrap_or(""))
+        .fetch_all(&self.pool)
+        .await?;
+        Ok(rows.iter().map(|r| (r.get(0), r.get(1), r.get(2))).collect())
+    }
+}

@@ -1,0 +1,59 @@
+//! Schema migrations, embedded: `migrations/sqlite/*.sql` or
+//! `migrations/postgres/*.sql`, applied in version order, each in its own
+//! transaction, and recorded in `schema_migrations`.
+
+use sqlx::Row;
+
+use super::{Backend, Store, StoreError, now_ms};
+
+/// `(version, name, SQL)` of every SQLite migration.
+const SQLITE: &[(i64, &str, &str)] = &[(
+    1,
+    "initial",
+    include_str!("../../../migrations/sqlite/0001_initial.sql"),
+)];
+
+/// `(version, name, SQL)` of every PostgreSQL migration.
+const POSTGRES: &[(i64, &str, &str)] = &[(
+    1,
+    "initial",
+    include_str!("../../../migrations/postgres/0001_initial.sql"),
+)];
+
+/// Applies the migrations the database has not seen.
+pub(super) async fn apply(store: &Store) -> Result<(), StoreError> {
+    let failed = |version: i64, e: sqlx::Error| StoreError::Migrate(format!("migration {version}: {e}"));
+    sqlx::raw_sql(
+        "CREATE TABLE IF NOT EXISTS schema_migrations (version BIGINT PRIMARY KEY, name TEXT NOT NULL, \
+         applied_ms BIGINT NOT NULL)",
+    )
+    .execute(&store.pool)
+    .await?;
+    let migrations = match store.backend {
+        Backend::Sqlite => SQLITE,
+        Backend::Postgres => POSTGRES,
+    };
+    for &(version, name, sql) in migrations {
+        let mut tx = store.pool.begin().await?;
+        let seen = sqlx::query("SELECT version FROM schema_migrations WHERE version = $1")
+            .bind(version)
+            .fetch_optional(&mut *tx)
+            .await?;
+        if seen.is_some_and(|r| r.get::<i64, _>(0) == version) {
+            continue;
+        }
+        sqlx::raw_sql(sql)
+            .execute(&mut *tx)
+            .await
+            .map_err(|e| failed(version, e))?;
+        sqlx::query("INSERT INTO schema_migrations (version, name, applied_ms) VALUES ($1, $2, $3)")
+            .bind(version)
+            .bind(name)
+            .bind(now_ms())
+            .execute(&mut *tx)
+            .await
+            .map_err(|e| failed(version, e))?;
+        tx.commit().await.map_err(|e| failed(version, e))?;
+    }
+    Ok(())
+}

@@ -1,0 +1,100 @@
+//! The service's store over sqlx: an embedded SQLite file by default (WAL,
+//! foreign keys), PostgreSQL when the URL is `postgres://` (several service
+//! replicas may share it). Each backend has its own migrations
+//! (`migrations/sqlite`, `migrations/postgres`), applied when the store opens.
+//! Queries are plain SQL with `$N` parameters, which both backends accept.
+
+mod assets;
+mod duty_cycles;
+mod error;
+mod fatigue;
+mod ids;
+mod machines;
+mod migrations;
+mod runs;
+mod series;
+mod tenants;
+
+use std::str::FromStr;
+
+use sqlx::any::{AnyConnectOptions, AnyPoolOptions};
+use sqlx::{AnyPool, ConnectOptions};
+
+pub use assets::{Asset, NewAsset};
+pub use duty_cycles::{DutyCycleRecord, NewDutyCycle, StoredChannels};
+pub use error::StoreError;
+pub use fatigue::{DamagePoint, FatigueRow};
+pub use ids::{new_id, new_key, now_ms, sha256_hex};
+pub use machines::StoredMachine;
+pub use runs::{Run, RunStatus};
+pub use series::{CHUNK_SAMPLES, decode_f64, encode_f64};
+pub use tenants::Tenant;
+
+/// Which database a store runs on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Backend {
+    Sqlite,
+    Postgres,
+}
+
+/// The store: a connection pool and its backend.
+#[derive(Clone, Debug)]
+pub struct Store {
+    pool: AnyPool,
+    backend: Backend,
+}
+
+/// The default database: `hydrotwin.db` in the working directory.
+pub const DEFAULT_DATABASE: &str = "sqlite://hydrotwin.db";
+
+impl Store {
+    /// Opens (creating a SQLite file if needed) and migrates the database at `url`:
+    /// `sqlite://PATH`, a bare file path, or `postgres://...`.
+    pub async fn open(url: &str) -> Result<Self, StoreError> {
+        sqlx::any::install_default_drivers();
+        let (url, backend) = if url.starts_with("postgres://") || url.starts_with("postgresql://") {
+            (url.to_string(), Backend::Postgres)
+        } else {
+            let path = url
+                .strip_prefix("sqlite://")
+                .or_else(|| url.strip_prefix("sqlite:"))
+                .unwrap_or(url);
+            (format!("sqlite://{path}?mode=rwc"), Backend::Sqlite)
+        };
+        let options = AnyConnectOptions::from_str(&url)
+            .map_err(|e| StoreError::Open(format!("{url}: {e}")))?
+            .disable_statement_logging();
+        let max = match backend {
+            Backend::Sqlite => 8,
+            Backend::Postgres => 16,
+        };
+        let pool = AnyPoolOptions::new()
+            .max_connections(max)
+            .connect_with(options)
+            .await
+            .map_err(|e| StoreError::Open(format!("{url}: {e}")))?;
+        if backend == Backend::Sqlite {
+            // WAL persists in the file; foreign keys are on for every sqlx SQLite connection.
+            sqlx::query("PRAGMA journal_mode = WAL").execute(&pool).await?;
+        }
+        let store = Store { pool, backend };
+        migrations::apply(&store).await?;
+        Ok(store)
+    }
+
+    pub fn backend(&self) -> Backend {
+        self.backend
+    }
+
+    pub fn pool(&self) -> &AnyPool {
+        &self.pool
+    }
+
+    /// Closes the pool (waits for connections to return).
+    pub async fn close(&self) {
+        self.pool.close().await;
+    }
+}
+
+#[cfg(test)]
+mod tests;

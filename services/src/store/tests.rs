@@ -1,0 +1,189 @@
+//! Store tests on SQLite (always) and PostgreSQL (when
+//! `HYDROTWIN_TEST_POSTGRES_URL` names a database).
+
+use hydrotwin_core::twin::{Channel, DutyCycle};
+
+use super::*;
+
+/// The backends to test: a fresh SQLite file, and PostgreSQL when configured.
+async fn stores() -> Vec<(Store, Option<tempdir::TempDir>)> {
+    let dir = tempdir::TempDir::new();
+    let mut out = vec![(
+        Store::open(&format!("sqlite://{}", dir.path().join("t.db").display()))
+            .await
+            .unwrap(),
+        Some(dir),
+    )];
+    if let Ok(url) = std::env::var("HYDROTWIN_TEST_POSTGRES_URL") {
+        out.push((Store::open(&url).await.unwrap(), None));
+    }
+    out
+}
+
+mod tempdir {
+    /// A temporary directory removed on drop.
+    pub struct TempDir(std::path::PathBuf);
+    impl TempDir {
+        pub fn new() -> Self {
+            let p = std::env::temp_dir().join(format!("hydrotwin-store-{}", super::new_id()));
+            std::fs::create_dir_all(&p).unwrap();
+            TempDir(p)
+        }
+        pub fn path(&self) -> &std::path::Path {
+            &self.0
+        }
+    }
+    impl Drop for TempDir {
+        fn drop(&mut self) {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
+}
+
+fn duty() -> DutyCycle {
+    DutyCycle {
+        time_s: vec![0.0, 0.5, 1.0],
+        channels: vec![Channel {
+            name: "spool_lift_pct".into(),
+            values: vec![0.0, f64::NAN, 50.0],
+        }],
+    }
+}
+
+async fn asset(store: &Store, tenant: &str) -> Asset {
+    store
+        .create_asset(
+            tenant,
+            &NewAsset {
+                machine: "cmm-lift".into(),
+                serial: "SN-1".into(),
+                commissioned: "2024-01-01".into(),
+                prior_damage: 0.0,
+                allowed_damage: 1.0,
+                hours_per_day: 8.0,
+            },
+        )
+        .await
+        .unwrap()
+}
+
+/// Keys are stored hashed and resolve to their tenant only.
+#[tokio::test]
+async fn keys_resolve_to_their_tenant_and_are_stored_hashed() {
+    for (store, _dir) in stores().await {
+        let name = format!("t-{}", new_id());
+        let (tenant, key) = store.create_key(&name).await.unwrap();
+        assert_eq!(store.tenant_for_key(&key).await.unwrap(), Some(tenant.clone()));
+        assert_eq!(store.tenant_for_key("ht_wrong").await.unwrap(), None);
+        let stored: Vec<String> = sqlx::query_scalar("SELECT key_sha256 FROM api_keys WHERE tenant_id = $1")
+            .bind(&tenant.id)
+            .fetch_all(store.pool())
+            .await
+            .unwrap();
+        assert_eq!(stored, vec![sha256_hex(&key)]);
+    }
+}
+
+/// A series of awkward floats (subnormal, -0, extremes) comes back bit for bit,
+/// across chunk boundaries.
+#[tokio::test]
+async fn series_round_trip_bit_exactly_across_chunks() {
+    for (store, _dir) in stores().await {
+        let tenant = store.ensure_tenant(&format!("t-{}", new_id())).await.unwrap();
+        let a = asset(&store, &tenant.id).await;
+        let (run, _) = store
+            .accept_duty_cycle(&NewDutyCycle {
+                tenant: &tenant.id,
+                asset: &a.id,
+                start_s: 1.7e9,
+                duty: &duty(),
+                idempotency_key: None,
+            })
+            .await
+            .unwrap();
+        let mut values: Vec<f64> = (0..CHUNK_SAMPLES * 2 + 7)
+            .map(|i| (i as f64 * 0.37).sin() * 1.234e8)
+            .collect();
+        values[3] = -0.0;
+        values[5] = f64::MIN_POSITIVE / 3.0;
+        values[7] = f64::MAX;
+        store.put_series(&run, "hs:weld", &values).await.unwrap();
+        let back = store.series(&run, "hs:weld").await.unwrap().unwrap();
+        assert_eq!(back.len(), values.len());
+        assert!(back.iter().zip(&values).all(|(a, b)| a.to_bits() == b.to_bits()));
+        assert_eq!(store.series(&run, "hs:none").await.unwrap(), None);
+    }
+}
+
+/// A retried upload with the same Idempotency-Key returns the first run and
+/// stores nothing new; a run is claimed by one worker only.
+#[tokio::test]
+async fn idempotent_upload_and_single_claim() {
+    for (store, _dir) in stores().await {
+        let tenant = store.ensure_tenant(&format!("t-{}", new_id())).await.unwrap();
+        let a = asset(&store, &tenant.id).await;
+        let d = duty();
+        let new = NewDutyCycle {
+            tenant: &tenant.id,
+            asset: &a.id,
+            start_s: 1.7e9,
+            duty: &d,
+            idempotency_key: Some("k1"),
+        };
+        let (first, fresh) = store.accept_duty_cycle(&new).await.unwrap();
+        let (again, fresh_again) = store.accept_duty_cycle(&new).await.unwrap();
+        assert!(fresh && !fresh_again);
+        assert_eq!(first, again);
+        let run = store.run(&tenant.id, &first).await.unwrap().unwrap();
+        assert_eq!(run.status, RunStatus::Queued);
+        let stored = store.duty_cycle(&run.duty_cycle_id).await.unwrap().unwrap();
+        assert_eq!(stored.duty.time_s, d.time_s);
+        assert!(stored.duty.channels[0].values[1].is_nan());
+        let claims = futures_claims(&store, &first).await;
+        assert_eq!(claims, 1);
+        assert_eq!(store.run_by_id(&first).await.unwrap().unwrap().attempts, 1);
+        // a process death while running: the run is queued again and claimable once more
+        assert!(store.requeue_interrupted().await.unwrap() >= 1);
+        assert!(store.claim_run(&first).await.unwrap());
+        assert!(!store.claim_run(&first).await.unwrap());
+    }
+}
+
+/// Eight concurrent claims of one run: exactly one succeeds.
+async fn futures_claims(store: &Store, run: &str) -> usize {
+    let mut handles = Vec::new();
+    for _ in 0..8 {
+        let (s, r) = (store.clone(), run.to_string());
+        handles.push(tokio::spawn(async move { s.claim_run(&r).await.unwrap() }));
+    }
+    let mut n = 0;
+    for h in handles {
+        n += usize::from(h.await.unwrap());
+    }
+    n
+}
+
+/// Another tenant sees neither the asset nor the run.
+#[tokio::test]
+async fn other_tenant_sees_nothing() {
+    for (store, _dir) in stores().await {
+        let owner = store.ensure_tenant(&format!("a-{}", new_id())).await.unwrap();
+        let other = store.ensure_tenant(&format!("b-{}", new_id())).await.unwrap();
+        let a = asset(&store, &owner.id).await;
+        let (run, _) = store
+            .accept_duty_cycle(&NewDutyCycle {
+                tenant: &owner.id,
+                asset: &a.id,
+                start_s: 0.0,
+                duty: &duty(),
+                idempotency_key: None,
+            })
+            .await
+            .unwrap();
+        assert!(store.asset(&owner.id, &a.id).await.unwrap().is_some());
+        assert!(store.asset(&other.id, &a.id).await.unwrap().is_none());
+        assert!(store.run(&other.id, &run).await.unwrap().is_none());
+        assert!(store.assets(&other.id).await.unwrap().is_empty());
+        assert!(!store.delete_asset(&other.id, &a.id).await.unwrap());
+    }
+}

@@ -1,0 +1,439 @@
+//! End to end: the real `hydrotwin serve` process on a free port with a
+//! temporary SQLite file, keys made with `hydrotwin keys create`, recorded
+//! duty cycles from tests/data replayed through the HTTP API. The stored
+//! series must equal `core::twin::run` computed here bit for bit, and the
+//! damage must equal `core::fatigue` counted over the concatenated history.
+
+use std::io::{BufRead, BufReader};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+use hydrotwin_core::fatigue::{DamageModel, FatigueAccumulator, catalogue};
+use hydrotwin_core::machine::builtin;
+use hydrotwin_core::twin::{self, RunOptions, RunOutput};
+use hydrotwin_service::jobs::HYSTERESIS_MPA;
+use hydrotwin_service::telemetry::{DutyCycleFile, read_table};
+use serde_json::{Value, json};
+
+const BIN: &str = env!("CARGO_BIN_EXE_hydrotwin");
+
+fn data(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/data").join(name)
+}
+
+/// A temporary directory removed on drop.
+struct TempDir(PathBuf);
+
+impl TempDir {
+    fn new(test: &str) -> Self {
+        let p = std::env::temp_dir().join(format!("hydrotwin-e2e-{}-{test}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&p);
+        std::fs::create_dir_all(&p).unwrap();
+        TempDir(p)
+    }
+    fn database(&self) -> String {
+        format!("sqlite://{}", self.0.join("service.db").display())
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// A running `hydrotwin serve`, killed on drop.
+struct Server {
+    child: Child,
+    base: String,
+}
+
+impl Server {
+    fn start(database: &str, extra: &[&str]) -> Server {
+        let mut child = Command::new(BIN)
+            .args([
+                "serve",
+                "--addr",
+                "127.0.0.1:0",
+                "--database",
+                database,
+                "--workers",
+                "2",
+            ])
+            .args(extra)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("hydrotwin serve starts");
+        let mut line = String::new();
+        BufReader::new(child.stdout.take().unwrap())
+            .read_line(&mut line)
+            .unwrap();
+        let base = line
+            .trim()
+            .strip_prefix("listening on ")
+            .unwrap_or_else(|| panic!("unexpected first line {line:?}"))
+            .to_string();
+        Server { child, base }
+    }
+
+    fn kill9(mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+impl Drop for Server {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+fn create_key(database: &str, tenant: &str) -> String {
+    let out = Command::new(BIN)
+        .args(["keys", "create", "--tenant", tenant, "--database", database])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8(out.stdout).unwrap().trim().to_string()
+}
+
+fn agent() -> ureq::Agent {
+    ureq::Agent::new_with_config(ureq::config::Config::builder().http_status_as_error(false).build())
+}
+
+/// Status and body (JSON or text) of a request.
+fn call(method: &str, url: &str, key: Option<&str>, body: Option<(&str, Vec<u8>)>, idem: Option<&str>) -> (u16, Value) {
+    let agent = agent();
+    let auth = key.map(|k| format!("Bearer {k}"));
+    let response = match method {
+        "GET" => {
+            let mut r = agent.get(url);
+            if let Some(a) = &auth {
+                r = r.header("Authorization", a);
+            }
+            r.call()
+        }
+        _ => {
+            let mut r = agent.post(url);
+            if let Some(a) = &auth {
+                r = r.header("Authorization", a);
+            }
+            if let Some(k) = idem {
+                r = r.header("Idempotency-Key", k);
+            }
+            let (content_type, bytes) = body.unwrap_or(("application/json", b"{}".to_vec()));
+            r.header("Content-Type", content_type).send(&bytes[..])
+        }
+    }
+    .unwrap_or_else(|e| panic!("{method} {url}: {e}"));
+    let status = response.status().as_u16();
+    let text = response.into_body().read_to_string().unwrap();
+    (status, serde_json::from_str(&text).unwrap_or(Value::String(text)))
+}
+
+fn get(server: &Server, path: &str, key: &str) -> (u16, Value) {
+    call("GET", &format!("{}{path}", server.base), Some(key), None, None)
+}
+
+fn post_json(server: &Server, path: &str, key: &str, body: Value) -> (u16, Value) {
+    let bytes = serde_json::to_vec(&body).unwrap();
+    call(
+        "POST",
+        &format!("{}{path}", server.base),
+        Some(key),
+        Some(("application/json", bytes)),
+        None,
+    )
+}
+
+fn post_csv(server: &Server, path: &str, key: &str, file: &Path, idem: Option<&str>) -> (u16, Value) {
+    let bytes = std::fs::read(file).unwrap();
+    call(
+        "POST",
+        &format!("{}{path}", server.base),
+        Some(key),
+        Some(("text/csv", bytes)),
+        idem,
+    )
+}
+
+fn create_asset(server: &Server, key: &str, machine: &str) -> String {
+    let (status, asset) = post_json(
+        server,
+        "/api/v1/assets",
+        key,
+        json!({"machine": machine, "serial": "SN-001", "commissioned": "2025-03-01", "hours_per_day": 10.0}),
+    );
+    assert_eq!(status, 201, "{asset}");
+    asset["id"].as_str().unwrap().to_string()
+}
+
+/// Polls a run until it is done (or fails the test when it fails or times out).
+fn wait_done(server: &Server, key: &str, run: &str) -> Value {
+    let start = Instant::now();
+    loop {
+        let (status, view) = get(server, &format!("/api/v1/runs/{run}"), key);
+        assert_eq!(status, 200, "{view}");
+        match view["status"].as_str().unwrap() {
+            "done" => return view,
+            "failed" => panic!("run {run} failed: {view}"),
+            _ => {}
+        }
+        assert!(
+            start.elapsed() < Duration::from_secs(120),
+            "run {run} did not finish: {view}"
+        );
+        std::thread::sleep(Duration::from_millis(100));
+    }
+}
+
+/// The core run of a recorded duty cycle, computed in this process.
+fn core_run(machine: &str, file: &Path) -> RunOutput {
+    let mut m = builtin::find(machine).unwrap().build().unwrap();
+    let table = read_table(std::fs::File::open(file).unwrap(), "recorded").unwrap();
+    let duty = DutyCycleFile::from_table(table).unwrap();
+    twin::run(&mut m, Some(&duty.duty), &RunOptions::default(), &mut |_| {}).unwrap()
+}
+
+fn floats(v: &Value) -> Vec<f64> {
+    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
+}
+
+/// Two recorded cmm-lift duty cycles (tests/data), uploaded later one first:
+/// every stored hot-spot series equals the core's bit for bit; the asset's
+/// damage per hot spot equals one `FatigueAccumulator` over the two series
+/// concatenated in time order, exactly (the residue is carried and the
+/// out-of-order arrival recounted); another tenant's key gets 404 everywhere.
+#[test]
+fn cmm_lift_duty_cycles_replayed_match_core_and_tenants_are_isolated() {
+    let dir = TempDir::new("replay");
+    let db = dir.database();
+    let key = create_key(&db, "acme");
+    let other = create_key(&db, "globex");
+    let server = Server::start(&db, &["--max-body-bytes", "1000000"]);
+
+    let asset = create_asset(&server, &key, "cmm-lift");
+    let files = [data("cmm-lift-duty-1.csv"), data("cmm-lift-duty-2.csv")];
+    let path = format!("/api/v1/assets/{asset}/duty-cycles");
+    // the later duty cycle first
+    let (s2, second) = post_csv(&server, &path, &key, &files[1], Some("upload-2"));
+    assert_eq!(s2, 202, "{second}");
+    let second_run = second["run_id"].as_str().unwrap().to_string();
+    wait_done(&server, &key, &second_run);
+    let (s1, first) = post_csv(&server, &path, &key, &files[0], Some("upload-1"));
+    assert_eq!(s1, 202, "{first}");
+    let first_run = first["run_id"].as_str().unwrap().to_string();
+    // a retried upload is the same run
+    let (s1b, again) = post_csv(&server, &path, &key, &files[0], Some("upload-1"));
+    assert_eq!(
+        (s1b, again["run_id"].as_str(), again["created"].as_bool()),
+        (202, Some(&*first_run), Some(false))
+    );
+    let view = wait_done(&server, &key, &first_run);
+    assert_eq!(view["summary"]["drive_modes"][0][0], "valve_command");
+
+    let core: Vec<RunOutput> = files.iter().map(|f| core_run("cmm-lift", f)).collect();
+    assert!(!core[0].hot_spots.is_empty());
+    for (run, out) in [(&first_run, &core[0]), (&second_run, &core[1])] {
+        for h in &out.hot_spots {
+            let (status, series) = get(&server, &format!("/api/v1/runs/{run}/series/{}", h.name), &key);
+            assert_eq!(status, 200, "{series}");
+            let stored = floats(&series["stress_pa"]);
+            assert_eq!(stored.len(), h.stress_pa.len());
+            assert!(
+                stored.iter().zip(&h.stress_pa).all(|(a, b)| a.to_bits() == b.to_bits()),
+                "{}",
+                h.name
+            );
+            assert_eq!(floats(&series["time_s"]), out.time_s);
+        }
+    }
+    // damage over the concatenated history, counted directly
+    let (status, life) = get(&server, &format!("/api/v1/assets/{asset}/life"), &key);
+    assert_eq!(status, 200, "{life}");
+    for h in &core[0].hot_spots {
+        let model = DamageModel::plain(catalogue::curve(&h.curve).unwrap());
+        let mut acc = FatigueAccumulator::new(model, HYSTERESIS_MPA).unwrap();
+        let concatenated: Vec<f64> = core[0]
+            .hot_spots
+            .iter()
+            .chain(&core[1].hot_spots)
+            .filter(|x| x.name == h.name)
+            .flat_map(|x| x.stress_pa.iter().map(|s| s * 1e-6))
+            .collect();
+        acc.feed(&concatenated).unwrap();
+        let expected = acc.report().unwrap();
+        let got = life["hot_spots"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|x| x["hot_spot"] == h.name.as_str())
+            .unwrap();
+        assert_eq!(got["damage"].as_f64().unwrap(), expected.damage(), "{}", h.name);
+        assert_eq!(got["cycles"].as_f64().unwrap(), expected.cycles(), "{}", h.name);
+    }
+
+    // decimation keeps each bucket's extremes
+    let h = &core[0].hot_spots[0];
+    let (_, dec) = get(
+        &server,
+        &format!("/api/v1/runs/{first_run}/series/{}?buckets=7", h.name),
+        &key,
+    );
+    let max_bucket = dec["buckets"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|b| b["max_pa"].as_f64().unwrap())
+        .fold(f64::MIN, f64::max);
+    assert_eq!(max_bucket, h.stress_pa.iter().copied().fold(f64::MIN, f64::max));
+    let (status, rf) = get(&server, &format!("/api/v1/runs/{first_run}/rainflow/{}", h.name), &key);
+    assert_eq!(status, 200, "{rf}");
+    assert!(rf["cycles"].as_f64().unwrap() > 0.0);
+
+    // another tenant: 404 on assets, runs, series, rainflow, life
+    for p in [
+        format!("/api/v1/assets/{asset}"),
+        format!("/api/v1/assets/{asset}/life"),
+        format!("/api/v1/assets/{asset}/runs"),
+        format!("/api/v1/runs/{first_run}"),
+        format!("/api/v1/runs/{first_run}/series/{}", h.name),
+        format!("/api/v1/runs/{first_run}/rainflow/{}", h.name),
+    ] {
+        let (status, body) = get(&server, &p, &other);
+        assert_eq!(status, 404, "{p}: {body}");
+        assert_eq!(body["error"], "not_found", "{p}");
+    }
+    let (status, _) = post_csv(&server, &path, &other, &files[0], None);
+    assert_eq!(status, 404);
+    let (_, list) = get(&server, "/api/v1/assets", &other);
+    assert_eq!(list, json!([]));
+}
+
+/// An uploaded machine is the uploader's only; bad input gets named faults
+/// and JSON errors (401, 404 fallback, 413 body limit, 422 validation).
+#[test]
+fn machines_errors_and_limits() {
+    let dir = TempDir::new("errors");
+    let db = dir.database();
+    let key = create_key(&db, "acme");
+    let other = create_key(&db, "globex");
+    let server = Server::start(&db, &["--max-body-bytes", "100000"]);
+    let text = builtin::find("fig17-circuit")
+        .unwrap()
+        .text
+        .replace("name = \"fig17-circuit\"", "name = \"my-circuit\"");
+    let url = format!("{}/api/v1/machines", server.base);
+    let (status, m) = call(
+        "POST",
+        &url,
+        Some(&key),
+        Some(("application/toml", text.into_bytes())),
+        None,
+    );
+    assert_eq!(status, 201, "{m}");
+    assert_eq!(get(&server, "/api/v1/machines/my-circuit", &key).0, 200);
+    let (status, body) = get(&server, "/api/v1/machines/my-circuit", &other);
+    assert_eq!((status, body["error"].as_str()), (404, Some("not_found")));
+    let (status, body) = call(
+        "POST",
+        &url,
+        Some(&key),
+        Some(("application/toml", b"name = 3".to_vec())),
+        None,
+    );
+    assert_eq!(status, 422, "{body}");
+    assert!(body["message"].as_str().unwrap().contains("line 1"), "{body}");
+
+    let (status, body) = call("GET", &format!("{}/api/v1/assets", server.base), None, None, None);
+    assert_eq!((status, body["error"].as_str()), (401, Some("unauthorized")));
+    let (status, body) = get(&server, "/no/such/route", &key);
+    assert_eq!((status, body["error"].as_str()), (404, Some("not_found")));
+    let asset = create_asset(&server, &key, "cmm-lift");
+    let big = vec![b'0'; 200_000];
+    let (status, body) = call(
+        "POST",
+        &format!("{}/api/v1/assets/{asset}/duty-cycles", server.base),
+        Some(&key),
+        Some(("text/csv", big)),
+        None,
+    );
+    assert_eq!(
+        (status, body["error"].as_str()),
+        (413, Some("payload_too_large")),
+        "{body}"
+    );
+    let csv = b"time_s,spool_lift_pct,nonsense_bar\n0,0,1\n0.01,1,1\n".to_vec();
+    let (status, body) = call(
+        "POST",
+        &format!("{}/api/v1/assets/{asset}/duty-cycles", server.base),
+        Some(&key),
+        Some(("text/csv", csv)),
+        None,
+    );
+    assert_eq!(status, 422, "{body}");
+    assert!(body["message"].as_str().unwrap().contains("nonsense_bar"), "{body}");
+    let (_, runs) = get(&server, &format!("/api/v1/assets/{asset}/runs"), &key);
+    assert_eq!(runs, json!([]), "nothing stored for a rejected upload");
+
+    let (status, doc) = call("GET", &format!("{}/api/v1/openapi.json", server.base), None, None, None);
+    assert_eq!(status, 200);
+    assert!(
+        doc["paths"]["/api/v1/assets/{id}/duty-cycles"]["post"].is_object(),
+        "{doc}"
+    );
+    let (status, metrics) = call("GET", &format!("{}/metrics", server.base), None, None, None);
+    assert_eq!(status, 200);
+    let text = metrics.as_str().unwrap();
+    assert!(
+        text.contains("hydrotwin_http_requests_total") && text.contains("hydrotwin_queue_depth"),
+        "{text}"
+    );
+}
+
+/// kill -9 of the API process with its run queued, and a worker that died
+/// after claiming it (status `running`): after a restart the run is done,
+/// counted into the asset exactly once.
+#[test]
+fn killed_service_resumes_its_runs_exactly_once() {
+    let dir = TempDir::new("restart");
+    let db = dir.database();
+    let key = create_key(&db, "acme");
+    let server = Server::start(&db, &["--api-only"]);
+    let asset = create_asset(&server, &key, "cmm-lift");
+    let (status, accepted) = post_csv(
+        &server,
+        &format!("/api/v1/assets/{asset}/duty-cycles"),
+        &key,
+        &data("cmm-lift-duty-1.csv"),
+        None,
+    );
+    assert_eq!(status, 202, "{accepted}");
+    let run = accepted["run_id"].as_str().unwrap().to_string();
+    let (_, before) = get(&server, &format!("/api/v1/runs/{run}"), &key);
+    assert_ne!(
+        before["status"], "done",
+        "the run must still be pending when the process dies"
+    );
+    server.kill9();
+    // a worker claims it and dies mid-run
+    let runtime = tokio::runtime::Runtime::new().unwrap();
+    runtime.block_on(async {
+        let store = hydrotwin_service::store::Store::open(&db).await.unwrap();
+        assert!(store.claim_run(&run).await.unwrap());
+        store.close().await;
+    });
+
+    let server = Server::start(&db, &[]);
+    let view = wait_done(&server, &key, &run);
+    assert_eq!(view["attempts"].as_i64(), Some(2), "{view}");
+    let (_, life) = get(&server, &format!("/api/v1/assets/{asset}/life"), &key);
+    let history = life["history"].as_array().unwrap();
+    let hot_spots = life["hot_spots"].as_array().unwrap().len();
+    assert!(hot_spots > 0);
+    assert_eq!(history.len(), hot_spots, "one damage point per hot spot: {life}");
+    assert!(history.iter().all(|p| p["run_id"] == run.as_str()));
+}
