@@ -20,21 +20,28 @@ const POSTGRES: &[(i64, &str, &str)] = &[(
     include_str!("../../../migrations/postgres/0001_initial.sql"),
 )];
 
-/// Applies the migrations the database has not seen.
+/// Applies the migrations the database has not seen, all in one transaction
+/// (on PostgreSQL under an advisory lock, so replicas starting together
+/// migrate once).
 pub(super) async fn apply(store: &Store) -> Result<(), StoreError> {
     let failed = |version: i64, e: sqlx::Error| StoreError::Migrate(format!("migration {version}: {e}"));
+    let mut tx = store.pool.begin().await?;
+    let migrations = match store.backend {
+        Backend::Sqlite => SQLITE,
+        Backend::Postgres => {
+            sqlx::raw_sql("SELECT pg_advisory_xact_lock(4817305521)")
+                .execute(&mut *tx)
+                .await?;
+            POSTGRES
+        }
+    };
     sqlx::raw_sql(
         "CREATE TABLE IF NOT EXISTS schema_migrations (version BIGINT PRIMARY KEY, name TEXT NOT NULL, \
          applied_ms BIGINT NOT NULL)",
     )
-    .execute(&store.pool)
+    .execute(&mut *tx)
     .await?;
-    let migrations = match store.backend {
-        Backend::Sqlite => SQLITE,
-        Backend::Postgres => POSTGRES,
-    };
     for &(version, name, sql) in migrations {
-        let mut tx = store.pool.begin().await?;
         let seen = sqlx::query("SELECT version FROM schema_migrations WHERE version = $1")
             .bind(version)
             .fetch_optional(&mut *tx)
@@ -53,7 +60,7 @@ pub(super) async fn apply(store: &Store) -> Result<(), StoreError> {
             .execute(&mut *tx)
             .await
             .map_err(|e| failed(version, e))?;
-        tx.commit().await.map_err(|e| failed(version, e))?;
     }
+    tx.commit().await?;
     Ok(())
 }
