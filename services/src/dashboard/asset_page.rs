@@ -1,0 +1,184 @@
+//! The asset page: life per hot spot, damage over time, and of the last run
+//! the hot-spot stress series, the rainflow range histogram and the
+//! model-vs-measured pressures and strokes.
+
+use super::chart_frame::{Axis, TickFormat};
+use super::damage_chart::damage_chart;
+use super::escape::{encode_path_segment, escape_html};
+use super::histogram_chart::{Bar, Histogram};
+use super::line_chart::{ChartSeries, LineChart, LineStyle, Shape};
+use super::number_format::{MISSING, fixed, hours, percent};
+use super::page_layout::{cell, meter, page, status_badge};
+use super::view_model::{AssetView, DecimatedSeries, LastRunView, RangeHistogram, SensorComparison};
+
+/// The HTML of an asset page.
+pub fn asset_page(view: &AssetView) -> String {
+    let mut body = format!(
+        r#"<h1>{serial} <small>{machine}</small></h1><ul class="facts"><li>commissioned <strong>{commissioned}</strong></li><li>usage <strong>{usage} h/day</strong></li><li>prior damage <strong>{prior}</strong></li><li>allowed damage <strong>{allowed}</strong></li></ul>"#,
+        serial = escape_html(&view.serial),
+        machine = escape_html(&view.machine),
+        commissioned = escape_html(&view.commissioned),
+        usage = fixed(Some(view.usage_hours_per_day), 1),
+        prior = percent(Some(view.prior_damage)),
+        allowed = percent(Some(view.allowed_damage)),
+    );
+    body.push_str(&life_table(view));
+    body.push_str(r#"<div class="charts">"#);
+    body.push_str(&damage_chart(&view.damage_history, Some(view.allowed_damage)));
+    body.push_str("</div>");
+    match &view.last_run {
+        Some(run) => body.push_str(&last_run_section(run)),
+        None => body.push_str(r#"<h2>Last run</h2><p class="notice">No finished run yet.</p>"#),
+    }
+    page(&view.serial, Some(&view.tenant.name), &body)
+}
+
+fn life_table(view: &AssetView) -> String {
+    let mut html = String::from("<h2>Life per hot spot</h2>");
+    if view.hot_spots.is_empty() {
+        html.push_str(r#"<p class="notice">No hot spots have been assessed yet.</p>"#);
+        return html;
+    }
+    html.push_str(r#"<table class="cards life"><thead><tr><th>Hot spot</th><th>S-N curve</th><th class="num">Damage</th><th class="num">Open residue</th><th class="num">Remaining life</th><th>End of life</th></tr></thead><tbody>"#);
+    for spot in &view.hot_spots {
+        html.push_str(&format!(
+            "<tr>{}{}{}{}{}{}</tr>",
+            cell("Hot spot", "", &escape_html(&spot.name)),
+            cell("S-N curve", "", &escape_html(&spot.curve)),
+            cell(
+                "Damage",
+                "num",
+                &format!(
+                    "{}{}",
+                    percent(Some(spot.damage)),
+                    meter(Some(spot.damage), view.allowed_damage)
+                )
+            ),
+            cell("Open residue", "num", &percent(Some(spot.residue_damage))),
+            cell("Remaining life", "num", &hours(spot.remaining_hours)),
+            cell(
+                "End of life",
+                "",
+                &spot.end_of_life.as_deref().map_or(MISSING.to_string(), escape_html)
+            ),
+        ));
+    }
+    html.push_str("</tbody></table>");
+    html
+}
+
+fn last_run_section(run: &LastRunView) -> String {
+    let mut html = format!(
+        r#"<h2>Last run: <a href="/runs/{id}">{submitted}</a> {status}</h2><div class="charts">"#,
+        id = encode_path_segment(&run.run.run_id),
+        submitted = escape_html(&run.run.submitted_at),
+        status = status_badge(run.run.status),
+    );
+    html.push_str(&stress_chart(&run.stress));
+    html.push_str(&rainflow_chart(run.rainflow.as_ref()));
+    for comparison in &run.comparisons {
+        html.push_str(&comparison_chart(comparison));
+    }
+    html.push_str("</div>");
+    html
+}
+
+/// All hot-spot stress series in one chart, min/max band where decimated.
+fn stress_chart(series: &[DecimatedSeries]) -> String {
+    let unit = series.first().map_or("MPa", |s| s.unit.as_str());
+    LineChart {
+        title: "Hot-spot stress",
+        x_axis: Axis {
+            label: "time",
+            unit: "s",
+            ticks: TickFormat::Number,
+        },
+        y_axis: Axis {
+            label: "stress",
+            unit,
+            ticks: TickFormat::Number,
+        },
+        series: series
+            .iter()
+            .map(|s| ChartSeries {
+                name: &s.name,
+                x: &s.time_s,
+                y: &s.value,
+                band: (!s.min.is_empty() && !s.max.is_empty()).then_some((s.min.as_slice(), s.max.as_slice())),
+                style: LineStyle::Solid,
+                shape: Shape::Linear,
+            })
+            .collect(),
+        references: Vec::new(),
+        y_from_zero: false,
+    }
+    .render()
+}
+
+fn rainflow_chart(histogram: Option<&RangeHistogram>) -> String {
+    let title = match histogram {
+        Some(h) => format!("Rainflow ranges, {}", h.hot_spot),
+        None => "Rainflow ranges".to_string(),
+    };
+    Histogram {
+        title: &title,
+        x_axis: Axis {
+            label: "stress range",
+            unit: histogram.map_or("MPa", |h| h.unit.as_str()),
+            ticks: TickFormat::Number,
+        },
+        count_label: "cycles",
+        bars: histogram
+            .map(|h| {
+                h.bins
+                    .iter()
+                    .map(|b| Bar {
+                        lower: b.lower,
+                        upper: b.upper,
+                        count: b.cycles,
+                    })
+                    .collect()
+            })
+            .unwrap_or_default(),
+    }
+    .render()
+}
+
+/// Measured (solid) and model (dashed) values of one sensor.
+fn comparison_chart(comparison: &SensorComparison) -> String {
+    let title = format!("{}: model vs measured", comparison.sensor);
+    LineChart {
+        title: &title,
+        x_axis: Axis {
+            label: "time",
+            unit: "s",
+            ticks: TickFormat::Number,
+        },
+        y_axis: Axis {
+            label: &comparison.quantity,
+            unit: &comparison.unit,
+            ticks: TickFormat::Number,
+        },
+        series: vec![
+            ChartSeries {
+                name: "measured",
+                x: &comparison.time_s,
+                y: &comparison.measured,
+                band: None,
+                style: LineStyle::Solid,
+                shape: Shape::Linear,
+            },
+            ChartSeries {
+                name: "model",
+                x: &comparison.time_s,
+                y: &comparison.model,
+                band: None,
+                style: LineStyle::Dashed,
+                shape: Shape::Linear,
+            },
+        ],
+        references: Vec::new(),
+        y_from_zero: false,
+    }
+    .render()
+}

@@ -1,0 +1,47 @@
+//! Calendar dates of Unix times for axis labels (proleptic Gregorian, UTC).
+
+/// The `YYYY-MM-DD` date (UTC) of a Unix time in seconds.
+///
+/// Days are converted to a civil date with the era-based algorithm of
+/// H. Hinnant, "chrono-Compatible Low-Level Date Algorithms" (days_from_civil
+/// inverse): 400-year eras of 146097 days, years starting on 1 March.
+pub fn date_of_unix_seconds(unix_s: f64) -> String {
+    let days = (unix_s / 86_400.0).floor() as i64;
+    let (year, month, day) = civil_from_days(days);
+    format!("{year:04}-{month:02}-{day:02}")
+}
+
+/// (year, month 1..=12, day 1..=31) of the day number counted from 1970-01-01.
+fn civil_from_days(days: i64) -> (i64, u32, u32) {
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let day_of_era = z.rem_euclid(146_097);
+    let year_of_era = (day_of_era - day_of_era / 1460 + day_of_era / 36_524 - day_of_era / 146_096) / 365;
+    let day_of_year = day_of_era - (365 * year_of_era + year_of_era / 4 - year_of_era / 100);
+    let month_index = (5 * day_of_year + 2) / 153;
+    let day = (day_of_year - (153 * month_index + 2) / 5 + 1) as u32;
+    let month = if month_index < 10 {
+        month_index + 3
+    } else {
+        month_index - 9
+    } as u32;
+    let year = year_of_era + era * 400 + i64::from(month <= 2);
+    (year, month, day)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Reference dates from the Unix epoch definition (POSIX) and well-known timestamps:
+    /// 0 = 1970-01-01, 951782400 = 2000-02-29 (leap day of a century leap year),
+    /// 1709251199 = 2024-02-29T23:59:59, -86400 = 1969-12-31.
+    #[test]
+    fn date_of_unix_seconds_matches_known_timestamps() {
+        assert_eq!(date_of_unix_seconds(0.0), "1970-01-01");
+        assert_eq!(date_of_unix_seconds(951_782_400.0), "2000-02-29");
+        assert_eq!(date_of_unix_seconds(1_709_251_199.0), "2024-02-29");
+        assert_eq!(date_of_unix_seconds(1_709_251_200.0), "2024-03-01");
+        assert_eq!(date_of_unix_seconds(-86_400.0), "1969-12-31");
+    }
+}

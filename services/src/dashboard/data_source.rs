@@ -1,0 +1,36 @@
+//! What the dashboard needs from the service: a data source that resolves an
+//! API key to its tenant and builds the view models of that tenant's pages.
+//! A tenant sees only its own assets and runs: an id of another tenant's
+//! asset or run is `Ok(None)`, exactly like an id that does not exist.
+
+use std::future::Future;
+
+use super::view_model::{AssetView, FleetView, RunView, Tenant};
+
+/// A failure of the data source (database unreachable, corrupt row).
+#[derive(Debug, thiserror::Error)]
+#[error("dashboard data source: {0}")]
+pub struct DataSourceError(pub String);
+
+/// The data behind the dashboard, per tenant.
+pub trait DashboardData: Send + Sync + 'static {
+    /// The tenant of an API key, `None` when the key is unknown or revoked.
+    fn authenticate(&self, api_key: &str) -> impl Future<Output = Result<Option<Tenant>, DataSourceError>> + Send;
+
+    /// Every asset of the tenant.
+    fn fleet(&self, tenant: &Tenant) -> impl Future<Output = Result<FleetView, DataSourceError>> + Send;
+
+    /// One asset of the tenant, `None` when the tenant has no such asset.
+    fn asset(
+        &self,
+        tenant: &Tenant,
+        asset_id: &str,
+    ) -> impl Future<Output = Result<Option<AssetView>, DataSourceError>> + Send;
+
+    /// One run of the tenant, `None` when the tenant has no such run.
+    fn run(
+        &self,
+        tenant: &Tenant,
+        run_id: &str,
+    ) -> impl Future<Output = Result<Option<RunView>, DataSourceError>> + Send;
+}

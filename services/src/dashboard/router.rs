@@ -1,0 +1,216 @@
+//! The dashboard's routes: `/` (fleet), `/assets/{asset_id}`,
+//! `/runs/{run_id}`, `/login` and `/logout`. A page opens with the key in the
+//! session cookie, or once with `?key=API_KEY`, which stores the cookie and
+//! redirects to the same page without the key in the address.
+
+use std::sync::Arc;
+
+use axum::Router;
+use axum::extract::{Form, Path, Query, State};
+use axum::http::header::{
+    CACHE_CONTROL, CONTENT_SECURITY_POLICY, CONTENT_TYPE, LOCATION, REFERRER_POLICY, SET_COOKIE, X_CONTENT_TYPE_OPTIONS,
+};
+use axum::http::{HeaderMap, StatusCode};
+use axum::response::{IntoResponse, Response};
+use axum::routing::{get, post};
+use serde::Deserialize;
+
+use super::asset_page::asset_page;
+use super::data_source::{DashboardData, DataSourceError};
+use super::escape::encode_path_segment;
+use super::fleet_page::fleet_page;
+use super::login_page::{login_page, message_page};
+use super::run_page::run_page;
+use super::session::{clear_cookie, key_from_headers, set_cookie};
+use super::view_model::Tenant;
+
+/// No scripts, no external resources: styles inline, forms post to this origin.
+const CSP: &str = "default-src 'none'; style-src 'unsafe-inline'; img-src 'self' data:; form-action 'self'; frame-ancestors 'none'; base-uri 'none'";
+
+/// The dashboard router over a data source, to be merged into the service at `/`.
+pub fn router<S, D>(data: Arc<D>) -> Router<S>
+where
+    D: DashboardData,
+    S: Clone + Send + Sync + 'static,
+{
+    Router::new()
+        .route("/", get(fleet::<D>))
+        .route("/assets/{asset_id}", get(asset::<D>))
+        .route("/runs/{run_id}", get(run::<D>))
+        .route("/login", get(login_form).post(login::<D>))
+        .route("/logout", post(logout))
+        .with_state(data)
+}
+
+/// `?key=...` on any page.
+#[derive(Debug, Deserialize)]
+struct KeyQuery {
+    key: Option<String>,
+}
+
+/// The login form's field.
+#[derive(Debug, Deserialize)]
+struct LoginForm {
+    key: String,
+}
+
+async fn fleet<D: DashboardData>(
+    State(data): State<Arc<D>>,
+    headers: HeaderMap,
+    Query(query): Query<KeyQuery>,
+) -> Response {
+    let tenant = match authorize(data.as_ref(), &headers, query, "/".to_string()).await {
+        Ok(tenant) => tenant,
+        Err(response) => return response,
+    };
+    match data.fleet(&tenant).await {
+        Ok(view) => html(StatusCode::OK, fleet_page(&view)),
+        Err(error) => server_error(&error, &tenant),
+    }
+}
+
+async fn asset<D: DashboardData>(
+    State(data): State<Arc<D>>,
+    Path(asset_id): Path<String>,
+    headers: HeaderMap,
+    Query(query): Query<KeyQuery>,
+) -> Response {
+    let here = format!("/assets/{}", encode_path_segment(&asset_id));
+    let tenant = match authorize(data.as_ref(), &headers, query, here).await {
+        Ok(tenant) => tenant,
+        Err(response) => return response,
+    };
+    match data.asset(&tenant, &asset_id).await {
+        Ok(Some(view)) => html(StatusCode::OK, asset_page(&view)),
+        Ok(None) => not_found("No such asset", &tenant),
+        Err(error) => server_error(&error, &tenant),
+    }
+}
+
+async fn run<D: DashboardData>(
+    State(data): State<Arc<D>>,
+    Path(run_id): Path<String>,
+    headers: HeaderMap,
+    Query(query): Query<KeyQuery>,
+) -> Response {
+    let here = format!("/runs/{}", encode_path_segment(&run_id));
+    let tenant = match authorize(data.as_ref(), &headers, query, here).await {
+        Ok(tenant) => tenant,
+        Err(response) => return response,
+    };
+    match data.run(&tenant, &run_id).await {
+        Ok(Some(view)) => html(StatusCode::OK, run_page(&view)),
+        Ok(None) => not_found("No such run", &tenant),
+        Err(error) => server_error(&error, &tenant),
+    }
+}
+
+async fn login_form() -> Response {
+    html(StatusCode::OK, login_page(None))
+}
+
+async fn login<D: DashboardData>(State(data): State<Arc<D>>, Form(form): Form<LoginForm>) -> Response {
+    match data.authenticate(form.key.trim()).await {
+        Ok(Some(_)) => redirect("/", Some(set_cookie(form.key.trim()))),
+        Ok(None) => html(StatusCode::UNAUTHORIZED, login_page(Some("That API key is not valid."))),
+        Err(error) => {
+            tracing::error!(%error, "dashboard login");
+            html(
+                StatusCode::INTERNAL_SERVER_ERROR,
+                message_page("Server error", "The dashboard could not check the key.", None),
+            )
+        }
+    }
+}
+
+async fn logout() -> Response {
+    redirect("/login", Some(clear_cookie()))
+}
+
+/// The tenant of the request, or the response to send instead: a redirect
+/// that stores a valid `?key=`, the login form for an invalid one, or a
+/// redirect to `/login` without a valid session.
+async fn authorize<D: DashboardData>(
+    data: &D,
+    headers: &HeaderMap,
+    query: KeyQuery,
+    here: String,
+) -> Result<Tenant, Response> {
+    if let Some(key) = query.key.map(|k| k.trim().to_string()).filter(|k| !k.is_empty()) {
+        return match data.authenticate(&key).await {
+            Ok(Some(_)) => Err(redirect(&here, Some(set_cookie(&key)))),
+            Ok(None) => Err(html(
+                StatusCode::UNAUTHORIZED,
+                login_page(Some("That API key is not valid.")),
+            )),
+            Err(error) => Err(unavailable(&error)),
+        };
+    }
+    let Some(key) = key_from_headers(headers) else {
+        return Err(redirect("/login", None));
+    };
+    match data.authenticate(&key).await {
+        Ok(Some(tenant)) => Ok(tenant),
+        Ok(None) => Err(redirect("/login", Some(clear_cookie()))),
+        Err(error) => Err(unavailable(&error)),
+    }
+}
+
+/// An HTML response with the dashboard's security and caching headers.
+fn html(status: StatusCode, body: String) -> Response {
+    (
+        status,
+        [
+            (CONTENT_TYPE, "text/html; charset=utf-8"),
+            (CACHE_CONTROL, "no-store"),
+            (CONTENT_SECURITY_POLICY, CSP),
+            (X_CONTENT_TYPE_OPTIONS, "nosniff"),
+            (REFERRER_POLICY, "no-referrer"),
+        ],
+        body,
+    )
+        .into_response()
+}
+
+/// 303 See Other to `location`, optionally setting a cookie.
+fn redirect(location: &str, cookie: Option<String>) -> Response {
+    let mut response = (StatusCode::SEE_OTHER, [(LOCATION, location.to_string())]).into_response();
+    if let Some(cookie) = cookie.and_then(|c| c.parse().ok()) {
+        response.headers_mut().insert(SET_COOKIE, cookie);
+    }
+    response
+        .headers_mut()
+        .insert(CACHE_CONTROL, "no-store".parse().expect("static header"));
+    response
+}
+
+fn not_found(title: &str, tenant: &Tenant) -> Response {
+    html(
+        StatusCode::NOT_FOUND,
+        message_page(
+            title,
+            "It does not exist or belongs to another tenant.",
+            Some(&tenant.name),
+        ),
+    )
+}
+
+fn server_error(error: &DataSourceError, tenant: &Tenant) -> Response {
+    tracing::error!(%error, tenant = %tenant.id, "dashboard page");
+    html(
+        StatusCode::INTERNAL_SERVER_ERROR,
+        message_page(
+            "Server error",
+            "The dashboard could not load its data.",
+            Some(&tenant.name),
+        ),
+    )
+}
+
+fn unavailable(error: &DataSourceError) -> Response {
+    tracing::error!(%error, "dashboard authentication");
+    html(
+        StatusCode::SERVICE_UNAVAILABLE,
+        message_page("Service unavailable", "The dashboard could not check the key.", None),
+    )
+}

@@ -1,0 +1,102 @@
+//! The run page: status and progress, how every input was driven, the
+//! model-vs-measured fit per sensor and the largest stress and damage per
+//! hot spot.
+
+use super::escape::{encode_path_segment, escape_html};
+use super::number_format::{MISSING, fixed, scientific};
+use super::page_layout::{cell, page, status_badge};
+use super::view_model::{RunStatus, RunView};
+
+/// The HTML of a run page.
+pub fn run_page(view: &RunView) -> String {
+    let progress = if view.progress.is_finite() {
+        view.progress.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let mut body = format!(
+        r#"<h1>Run {submitted} {status}</h1><ul class="facts"><li>asset <strong><a href="/assets/{asset_link}">{serial}</a></strong></li><li>machine <strong>{machine}</strong></li><li>started <strong>{started}</strong></li><li>finished <strong>{finished}</strong></li><li>duty cycle <strong>{duty} s</strong></li><li>wall time <strong>{wall} s</strong></li></ul>"#,
+        submitted = escape_html(&view.run.submitted_at),
+        status = status_badge(view.run.status),
+        asset_link = encode_path_segment(&view.asset_id),
+        serial = escape_html(&view.asset_serial),
+        machine = escape_html(&view.machine),
+        started = view.started_at.as_deref().map_or(MISSING.to_string(), escape_html),
+        finished = view.finished_at.as_deref().map_or(MISSING.to_string(), escape_html),
+        duty = fixed(view.duty_cycle_s, 1),
+        wall = fixed(view.wall_time_s, 2),
+    );
+    body.push_str(&format!(
+        r#"<p><label>progress <progress max="1" value="{p:.3}">{pct:.0} %</progress> {pct:.0} %</label></p>"#,
+        p = progress,
+        pct = progress * 100.0,
+    ));
+    if let Some(reason) = &view.failure {
+        body.push_str(&format!(
+            r#"<p class="notice error"><strong>Failed:</strong> {}</p>"#,
+            escape_html(reason)
+        ));
+    } else if view.run.status == RunStatus::Failed {
+        body.push_str(r#"<p class="notice error"><strong>Failed</strong> (no reason recorded).</p>"#);
+    }
+
+    body.push_str("<h2>Drive modes</h2>");
+    if view.drive_modes.is_empty() {
+        body.push_str(r#"<p class="notice">No inputs reported yet.</p>"#);
+    } else {
+        body.push_str(r#"<table class="cards modes"><thead><tr><th>Input</th><th>Driven by</th></tr></thead><tbody>"#);
+        for row in &view.drive_modes {
+            body.push_str(&format!(
+                "<tr>{}{}</tr>",
+                cell("Input", "", &escape_html(&row.input)),
+                cell("Driven by", "", &escape_html(&row.mode))
+            ));
+        }
+        body.push_str("</tbody></table>");
+    }
+
+    body.push_str("<h2>Model vs measured</h2>");
+    if view.fits.is_empty() {
+        body.push_str(r#"<p class="notice">No sensor was compared in this run.</p>"#);
+    } else {
+        body.push_str(r#"<table class="cards fits"><thead><tr><th>Sensor</th><th>Channel</th><th class="num">RMS error</th><th class="num">Max error</th><th class="num">Samples</th></tr></thead><tbody>"#);
+        for fit in &view.fits {
+            let unit = escape_html(&fit.unit);
+            body.push_str(&format!(
+                "<tr>{}{}{}{}{}</tr>",
+                cell("Sensor", "", &escape_html(&fit.sensor)),
+                cell("Channel", "", &escape_html(&fit.channel)),
+                cell("RMS error", "num", &format!("{} {unit}", fixed(Some(fit.rms_error), 3))),
+                cell("Max error", "num", &format!("{} {unit}", fixed(Some(fit.max_error), 3))),
+                cell("Samples", "num", &fit.samples.to_string()),
+            ));
+        }
+        body.push_str("</tbody></table>");
+    }
+
+    body.push_str("<h2>Hot spots</h2>");
+    if view.hot_spots.is_empty() {
+        body.push_str(r#"<p class="notice">No hot-spot results yet.</p>"#);
+    } else {
+        body.push_str(r#"<table class="cards spots"><thead><tr><th>Hot spot</th><th class="num">Max stress</th><th class="num">Min stress</th><th class="num">Damage of this run</th></tr></thead><tbody>"#);
+        for spot in &view.hot_spots {
+            body.push_str(&format!(
+                "<tr>{}{}{}{}</tr>",
+                cell("Hot spot", "", &escape_html(&spot.name)),
+                cell(
+                    "Max stress",
+                    "num",
+                    &format!("{} MPa", fixed(Some(spot.max_stress_mpa), 1))
+                ),
+                cell(
+                    "Min stress",
+                    "num",
+                    &format!("{} MPa", fixed(Some(spot.min_stress_mpa), 1))
+                ),
+                cell("Damage of this run", "num", &scientific(Some(spot.damage))),
+            ));
+        }
+        body.push_str("</tbody></table>");
+    }
+    page("Run", Some(&view.tenant.name), &body)
+}

@@ -1,0 +1,166 @@
+//! A small tenant with one asset and one finished run, and a hostile name
+//! in every user-supplied text field to prove escaping.
+
+use crate::dashboard::view_model::*;
+
+/// Text that would break the page if it were not escaped.
+pub const HOSTILE: &str = r#"<img src=x onerror="alert(1)">&'"#;
+
+pub fn tenant() -> Tenant {
+    Tenant {
+        id: "t1".into(),
+        name: format!("Tenant {HOSTILE}"),
+    }
+}
+
+pub fn run_link() -> RunLink {
+    RunLink {
+        run_id: "r/1".into(),
+        status: RunStatus::Done,
+        submitted_at: "2026-03-01T10:00:00Z".into(),
+    }
+}
+
+pub fn fleet() -> FleetView {
+    FleetView {
+        tenant: tenant(),
+        assets: vec![
+            FleetRow {
+                asset_id: "a1".into(),
+                serial: format!("SN-1 {HOSTILE}"),
+                machine: "cmm-lift".into(),
+                worst_hot_spot: Some(format!("lug {HOSTILE}")),
+                damage: Some(0.0123),
+                allowed_damage: 0.5,
+                remaining_hours: Some(41_234.0),
+                end_of_life: Some("2041-05-02".into()),
+                last_run: Some(run_link()),
+            },
+            FleetRow {
+                asset_id: "a2".into(),
+                serial: "SN-2".into(),
+                machine: "hooklift".into(),
+                worst_hot_spot: None,
+                damage: None,
+                allowed_damage: 1.0,
+                remaining_hours: None,
+                end_of_life: None,
+                last_run: None,
+            },
+        ],
+    }
+}
+
+pub fn asset() -> AssetView {
+    let time_s: Vec<f64> = (0..50).map(|i| i as f64 * 0.2).collect();
+    let value: Vec<f64> = time_s.iter().map(|t| 80.0 + 40.0 * (t * 1.3).sin()).collect();
+    AssetView {
+        tenant: tenant(),
+        asset_id: "a1".into(),
+        serial: format!("SN-1 {HOSTILE}"),
+        machine: "cmm-lift".into(),
+        commissioned: "2025-01-15".into(),
+        usage_hours_per_day: 8.0,
+        prior_damage: 0.01,
+        allowed_damage: 0.5,
+        hot_spots: vec![HotSpotLife {
+            name: format!("lug {HOSTILE}"),
+            curve: "EC3 FAT 71".into(),
+            damage: 0.0123,
+            residue_damage: 1e-5,
+            remaining_hours: Some(41_234.0),
+            end_of_life: Some("2041-05-02".into()),
+        }],
+        damage_history: vec![DamageHistory {
+            hot_spot: format!("lug {HOSTILE}"),
+            points: vec![
+                DamagePoint {
+                    time_unix_s: 1_736_899_200.0,
+                    damage: 0.01,
+                },
+                DamagePoint {
+                    time_unix_s: 1_740_000_000.0,
+                    damage: 0.011,
+                },
+                DamagePoint {
+                    time_unix_s: 1_772_359_200.0,
+                    damage: 0.0123,
+                },
+            ],
+        }],
+        last_run: Some(LastRunView {
+            run: run_link(),
+            stress: vec![DecimatedSeries {
+                name: format!("lug {HOSTILE}"),
+                unit: "MPa".into(),
+                min: value.iter().map(|v| v - 5.0).collect(),
+                max: value.iter().map(|v| v + 5.0).collect(),
+                time_s: time_s.clone(),
+                value: value.clone(),
+            }],
+            rainflow: Some(RangeHistogram {
+                hot_spot: format!("lug {HOSTILE}"),
+                unit: "MPa".into(),
+                bins: vec![
+                    RangeBin {
+                        lower: 0.0,
+                        upper: 20.0,
+                        cycles: 12.5,
+                    },
+                    RangeBin {
+                        lower: 20.0,
+                        upper: 40.0,
+                        cycles: 3.0,
+                    },
+                    RangeBin {
+                        lower: 40.0,
+                        upper: 60.0,
+                        cycles: 0.5,
+                    },
+                ],
+            }),
+            comparisons: vec![SensorComparison {
+                sensor: format!("p_lift_a {HOSTILE}"),
+                quantity: "pressure".into(),
+                unit: "bar".into(),
+                measured: value.iter().map(|v| v * 1.5).collect(),
+                model: value.iter().map(|v| v * 1.45).collect(),
+                time_s,
+            }],
+        }),
+    }
+}
+
+pub fn run() -> RunView {
+    RunView {
+        tenant: tenant(),
+        run: run_link(),
+        asset_id: "a1".into(),
+        asset_serial: format!("SN-1 {HOSTILE}"),
+        machine: "cmm-lift".into(),
+        failure: None,
+        progress: 1.0,
+        started_at: Some("2026-03-01T10:00:01Z".into()),
+        finished_at: Some("2026-03-01T10:00:03Z".into()),
+        duty_cycle_s: Some(60.0),
+        wall_time_s: Some(2.1),
+        drive_modes: vec![DriveModeRow {
+            input: format!("lift {HOSTILE}"),
+            mode: "valve".into(),
+        }],
+        fits: vec![SensorFitRow {
+            sensor: format!("p_lift_a {HOSTILE}"),
+            channel: "p_lift_a_bar".into(),
+            unit: "bar".into(),
+            rms_error: 3.2,
+            max_error: 9.8,
+            samples: 6000,
+        }],
+        hot_spots: vec![HotSpotRunRow {
+            name: format!("lug {HOSTILE}"),
+            max_stress_mpa: 120.0,
+            min_stress_mpa: 40.0,
+            damage: 2.5e-7,
+        }],
+    }
+}

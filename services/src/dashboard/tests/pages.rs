@@ -1,0 +1,111 @@
+//! Pages: user text is escaped everywhere, tables and charts are present,
+//! empty states are explicit and no NaN reaches the HTML.
+
+use super::fixture::{self, HOSTILE};
+use crate::dashboard::escape_html;
+use crate::dashboard::view_model::{AssetView, RunStatus};
+use crate::dashboard::{asset_page, fleet_page, login_page, run_page};
+
+/// The hostile text appears only escaped, never as markup; phones get a viewport.
+fn assert_safe(html: &str) {
+    assert!(!html.contains(HOSTILE), "unescaped user text in the page");
+    assert!(!html.contains("<img"), "markup injected");
+    assert!(html.contains(&escape_html(HOSTILE)));
+    assert!(html.contains(r#"<meta name="viewport" content="width=device-width, initial-scale=1">"#));
+    assert!(
+        !html.contains("NaN") && !html.contains("inf "),
+        "non-finite number in the page"
+    );
+    assert!(!html.contains("<script"), "the dashboard has no scripts");
+}
+
+/// One row per asset with links, damage, life and last run; missing values read as a dash.
+#[test]
+fn fleet_page_lists_every_asset_with_escaped_text() {
+    let html = fleet_page(&fixture::fleet());
+    assert_safe(&html);
+    assert_eq!(html.matches("<tr data-asset=").count(), 2);
+    assert!(html.contains(r#"<a href="/assets/a1">"#));
+    assert!(html.contains(r#"<a href="/runs/r%2F1">"#), "ids are encoded in links");
+    assert!(html.contains("1.23 %") && html.contains("41\u{2009}234 h") && html.contains("until 2041-05-02"));
+    assert!(html.contains(r#"data-label="Damage""#), "cards on narrow screens");
+    assert!(html.contains("–"));
+}
+
+/// An empty fleet explains how to add an asset.
+#[test]
+fn empty_fleet_page_says_so() {
+    let mut view = fixture::fleet();
+    view.assets.clear();
+    let html = fleet_page(&view);
+    assert!(html.contains("No assets yet"));
+    assert!(!html.contains("<table"));
+}
+
+/// Life table, damage step chart, stress with band, rainflow bars and the
+/// dashed model-vs-measured overlay.
+#[test]
+fn asset_page_shows_life_and_the_last_run_charts() {
+    let html = asset_page(&fixture::asset());
+    assert_safe(&html);
+    assert_eq!(html.matches(r#"<figure class="chart">"#).count(), 4);
+    for caption in [
+        "Damage over time",
+        "Hot-spot stress",
+        "Rainflow ranges",
+        "model vs measured",
+    ] {
+        assert!(html.contains(caption), "{caption}");
+    }
+    assert!(html.contains(r#"<path class="band""#));
+    assert!(html.contains(r#"<rect class="bar""#));
+    assert!(html.contains(r#"stroke-dasharray="6 4""#), "model series dashed");
+    assert!(html.contains("pressure [bar]") && html.contains("stress [MPa]"));
+    assert!(html.contains("EC3 FAT 71"));
+}
+
+/// An asset without runs or history shows explicit empty states.
+#[test]
+fn asset_page_without_runs_shows_empty_states() {
+    let view = AssetView {
+        hot_spots: Vec::new(),
+        damage_history: Vec::new(),
+        last_run: None,
+        ..fixture::asset()
+    };
+    let html = asset_page(&view);
+    assert!(html.contains("No finished run yet"));
+    assert!(html.contains("No hot spots have been assessed yet"));
+    assert!(html.contains("No data"));
+    assert!(!html.contains("NaN"));
+}
+
+/// Status, progress, drive modes, fits and per-hot-spot results; a failure shows its reason.
+#[test]
+fn run_page_shows_status_fits_and_hot_spots() {
+    let html = run_page(&fixture::run());
+    assert_safe(&html);
+    assert!(html.contains(r#"<span class="status done">done</span>"#));
+    assert!(html.contains(r#"<progress max="1" value="1.000">"#));
+    assert!(html.contains("3.200 bar") && html.contains("9.800 bar") && html.contains("6000"));
+    assert!(html.contains("120.0 MPa") && html.contains("2.500e-7"));
+    assert!(html.contains("valve"));
+
+    let mut failed = fixture::run();
+    failed.run.status = RunStatus::Failed;
+    failed.failure = Some(format!("Newton failed at t = 3.2 s {HOSTILE}"));
+    failed.progress = f64::NAN;
+    let html = run_page(&failed);
+    assert_safe(&html);
+    assert!(html.contains("Newton failed at t = 3.2 s"));
+    assert!(html.contains(r#"value="0.000""#));
+}
+
+/// The login page posts the key to /login and shows a rejected key's error escaped.
+#[test]
+fn login_page_posts_the_key() {
+    let html = login_page(Some(HOSTILE));
+    assert!(html.contains(r#"<form class="login" method="post" action="/login">"#));
+    assert!(html.contains(r#"name="key" type="password""#));
+    assert!(!html.contains(HOSTILE));
+}

@@ -1,0 +1,219 @@
+//! The view models of the dashboard pages: plain data, already in display
+//! units (MPa, bar, mm, hours, damage as a fraction), serde-serializable so
+//! the same values can be inspected as JSON. Pages are pure functions of
+//! these structs; the data source (the store) fills them.
+
+use serde::{Deserialize, Serialize};
+
+/// The tenant whose dashboard is shown (the owner of the API key).
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Tenant {
+    pub id: String,
+    pub name: String,
+}
+
+/// State of a run, as the job queue reports it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RunStatus {
+    Queued,
+    Running,
+    Done,
+    Failed,
+}
+
+impl RunStatus {
+    /// The lower-case word shown on the page and used as CSS class.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            RunStatus::Queued => "queued",
+            RunStatus::Running => "running",
+            RunStatus::Done => "done",
+            RunStatus::Failed => "failed",
+        }
+    }
+}
+
+/// A link to a run with its state.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunLink {
+    pub run_id: String,
+    pub status: RunStatus,
+    /// When the run was accepted (RFC 3339).
+    pub submitted_at: String,
+}
+
+/// The fleet page: every asset of the tenant.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FleetView {
+    pub tenant: Tenant,
+    pub assets: Vec<FleetRow>,
+}
+
+/// One asset in the fleet table.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FleetRow {
+    pub asset_id: String,
+    pub serial: String,
+    pub machine: String,
+    /// The hot spot with the least remaining life; `None` before the first run.
+    pub worst_hot_spot: Option<String>,
+    /// Accumulated damage of the worst hot spot (fraction, 1.0 = Miner sum 1).
+    pub damage: Option<f64>,
+    /// Allowed damage of the asset (fraction).
+    pub allowed_damage: f64,
+    /// Remaining life of the worst hot spot at the current usage.
+    pub remaining_hours: Option<f64>,
+    /// Expected end-of-life date of the worst hot spot (`YYYY-MM-DD`).
+    pub end_of_life: Option<String>,
+    pub last_run: Option<RunLink>,
+}
+
+/// The asset page: life per hot spot, damage history and the last run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct AssetView {
+    pub tenant: Tenant,
+    pub asset_id: String,
+    pub serial: String,
+    pub machine: String,
+    /// Commissioning date (`YYYY-MM-DD`).
+    pub commissioned: String,
+    pub usage_hours_per_day: f64,
+    pub prior_damage: f64,
+    pub allowed_damage: f64,
+    pub hot_spots: Vec<HotSpotLife>,
+    pub damage_history: Vec<DamageHistory>,
+    pub last_run: Option<LastRunView>,
+}
+
+/// Fatigue life of one hot spot.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct HotSpotLife {
+    pub name: String,
+    /// The S-N curve (detail category), e.g. `EC3 FAT 71`.
+    pub curve: String,
+    /// Damage of the closed cycles counted so far, prior damage included (fraction).
+    pub damage: f64,
+    /// Damage the open residue would add if it closed now (reported apart, never added).
+    pub residue_damage: f64,
+    pub remaining_hours: Option<f64>,
+    pub end_of_life: Option<String>,
+}
+
+/// Cumulative damage of one hot spot after each run, in time order.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DamageHistory {
+    pub hot_spot: String,
+    pub points: Vec<DamagePoint>,
+}
+
+/// The cumulative damage (fraction) at a Unix time in seconds.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DamagePoint {
+    pub time_unix_s: f64,
+    pub damage: f64,
+}
+
+/// What the asset page shows of the asset's last finished run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LastRunView {
+    pub run: RunLink,
+    /// Hot-spot stress series (MPa), decimated with min/max per bucket.
+    pub stress: Vec<DecimatedSeries>,
+    /// Rainflow range histogram of the worst hot spot.
+    pub rainflow: Option<RangeHistogram>,
+    /// Measured vs model, one comparison per sensor (pressures in bar, strokes in mm).
+    pub comparisons: Vec<SensorComparison>,
+}
+
+/// A time series after min/max decimation: per bucket its time, mean value
+/// and the extremes, so peaks survive decimation.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DecimatedSeries {
+    pub name: String,
+    pub unit: String,
+    pub time_s: Vec<f64>,
+    pub value: Vec<f64>,
+    /// (min, max) per bucket; empty when the series was not decimated.
+    pub min: Vec<f64>,
+    pub max: Vec<f64>,
+}
+
+/// Rainflow cycle counts per stress-range bin of one hot spot.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RangeHistogram {
+    pub hot_spot: String,
+    pub unit: String,
+    pub bins: Vec<RangeBin>,
+}
+
+/// `cycles` (half cycles count 0.5) with a range in `[lower, upper)`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RangeBin {
+    pub lower: f64,
+    pub upper: f64,
+    pub cycles: f64,
+}
+
+/// A measured channel beside the model's value of the same quantity.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SensorComparison {
+    pub sensor: String,
+    /// `pressure` or `stroke` (the quantity's kind, for the axis title).
+    pub quantity: String,
+    pub unit: String,
+    pub time_s: Vec<f64>,
+    pub measured: Vec<f64>,
+    pub model: Vec<f64>,
+}
+
+/// The run page.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunView {
+    pub tenant: Tenant,
+    pub run: RunLink,
+    pub asset_id: String,
+    pub asset_serial: String,
+    pub machine: String,
+    /// Why the run failed, when it did.
+    pub failure: Option<String>,
+    /// Simulated fraction of the duty cycle, 0..=1.
+    pub progress: f64,
+    pub started_at: Option<String>,
+    pub finished_at: Option<String>,
+    /// Simulated time of the duty cycle and wall time of the run.
+    pub duty_cycle_s: Option<f64>,
+    pub wall_time_s: Option<f64>,
+    pub drive_modes: Vec<DriveModeRow>,
+    pub fits: Vec<SensorFitRow>,
+    pub hot_spots: Vec<HotSpotRunRow>,
+}
+
+/// How one input of the machine was driven during the run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DriveModeRow {
+    pub input: String,
+    /// `valve`, `pressure`, `stroke`, `signal` or `scenario`.
+    pub mode: String,
+}
+
+/// Model-vs-measured fit of one sensor over the run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SensorFitRow {
+    pub sensor: String,
+    pub channel: String,
+    pub unit: String,
+    pub rms_error: f64,
+    pub max_error: f64,
+    pub samples: usize,
+}
+
+/// The largest stress and the damage of one hot spot in the run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct HotSpotRunRow {
+    pub name: String,
+    pub max_stress_mpa: f64,
+    pub min_stress_mpa: f64,
+    /// Damage of the cycles this run closed (fraction).
+    pub damage: f64,
+}

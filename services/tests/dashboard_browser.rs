@@ -1,0 +1,349 @@
+//! The dashboard in headless Chromium: a server on 127.0.0.1 serves a demo
+//! tenant; Chromium loads the fleet, asset and run pages, the DOM is checked
+//! (fleet table rows, SVG charts with paths) and screenshots are saved at a
+//! desktop and a phone window size under the test's target directory.
+//!
+//! Without Chromium the test fails under `CI=true` and prints a skip notice
+//! otherwise (`apt-get install -y chromium chromium-driver`).
+
+use std::net::SocketAddr;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::Arc;
+
+use hydrotwin_core::fatigue::{count_reversals, extract_reversals};
+use hydrotwin_service::dashboard::view_model::*;
+use hydrotwin_service::dashboard::{MemoryDashboardData, MemoryTenant, router};
+
+const CHROMIUM: &str = "/usr/bin/chromium";
+const KEY: &str = "ht_demo_browser_key";
+
+/// A stress history of a lift cycle: a slow boom lift with a load swing on top.
+fn stress_history(t: &[f64]) -> Vec<f64> {
+    t.iter()
+        .map(|&t| 60.0 + 45.0 * (0.25 * t).sin() + 12.0 * (2.1 * t).sin() * (-0.05 * t).exp())
+        .collect()
+}
+
+/// The rainflow range histogram (10 MPa bins) of a stress history, counted by the core.
+fn range_histogram(stress: &[f64]) -> Vec<RangeBin> {
+    let cycles = count_reversals(&extract_reversals(stress, 0.5));
+    let mut bins: Vec<RangeBin> = (0..10)
+        .map(|i| RangeBin {
+            lower: 10.0 * i as f64,
+            upper: 10.0 * (i + 1) as f64,
+            cycles: 0.0,
+        })
+        .collect();
+    for cycle in cycles {
+        let index = ((cycle.range / 10.0) as usize).min(bins.len() - 1);
+        bins[index].cycles += cycle.count;
+    }
+    bins
+}
+
+fn demo_data() -> MemoryDashboardData {
+    let tenant = Tenant {
+        id: "demo".into(),
+        name: "Demo fleet".into(),
+    };
+    let run = RunLink {
+        run_id: "run-1".into(),
+        status: RunStatus::Done,
+        submitted_at: "2026-03-01T10:00:00Z".into(),
+    };
+    let time_s: Vec<f64> = (0..600).map(|i| i as f64 * 0.1).collect();
+    let stress = stress_history(&time_s);
+    // Decimate 600 samples to 60 buckets of 10: mean with min and max per bucket.
+    let buckets = stress.chunks(10);
+    let decimated = DecimatedSeries {
+        name: "lift-arm lug".into(),
+        unit: "MPa".into(),
+        time_s: time_s.chunks(10).map(|c| c[0]).collect(),
+        value: buckets
+            .clone()
+            .map(|c| c.iter().sum::<f64>() / c.len() as f64)
+            .collect(),
+        min: buckets
+            .clone()
+            .map(|c| c.iter().copied().fold(f64::INFINITY, f64::min))
+            .collect(),
+        max: buckets
+            .map(|c| c.iter().copied().fold(f64::NEG_INFINITY, f64::max))
+            .collect(),
+    };
+    let measured: Vec<f64> = time_s.iter().map(|t| 95.0 + 40.0 * (0.25 * t).sin()).collect();
+    let model: Vec<f64> = time_s.iter().map(|t| 93.0 + 41.0 * (0.25 * t - 0.05).sin()).collect();
+    let assets = ["CMM-0001", "CMM-0002", "HL-0007"];
+    let fleet = assets
+        .iter()
+        .enumerate()
+        .map(|(i, serial)| FleetRow {
+            asset_id: format!("asset-{i}"),
+            serial: serial.to_string(),
+            machine: if i < 2 { "cmm-lift" } else { "hooklift" }.into(),
+            worst_hot_spot: (i < 2).then(|| "lift-arm lug".to_string()),
+            damage: (i < 2).then_some(0.05 + 0.3 * i as f64),
+            allowed_damage: 0.5,
+            remaining_hours: (i < 2).then_some(52_000.0 / (1.0 + 10.0 * i as f64)),
+            end_of_life: (i < 2).then(|| format!("20{}-06-30", 45 - 10 * i)),
+            last_run: (i < 2).then(|| run.clone()),
+        })
+        .collect();
+    let asset = AssetView {
+        tenant: tenant.clone(),
+        asset_id: "asset-0".into(),
+        serial: "CMM-0001".into(),
+        machine: "cmm-lift".into(),
+        commissioned: "2025-01-15".into(),
+        usage_hours_per_day: 6.0,
+        prior_damage: 0.01,
+        allowed_damage: 0.5,
+        hot_spots: vec![
+            HotSpotLife {
+                name: "lift-arm lug".into(),
+                curve: "EC3 FAT 71".into(),
+                damage: 0.05,
+                residue_damage: 2e-4,
+                remaining_hours: Some(52_000.0),
+                end_of_life: Some("2045-06-30".into()),
+            },
+            HotSpotLife {
+                name: "tilt-arm weld".into(),
+                curve: "EC3 FAT 90".into(),
+                damage: 0.02,
+                residue_damage: 5e-5,
+                remaining_hours: Some(140_000.0),
+                end_of_life: None,
+            },
+        ],
+        damage_history: ["lift-arm lug", "tilt-arm weld"]
+            .iter()
+            .enumerate()
+            .map(|(k, name)| DamageHistory {
+                hot_spot: name.to_string(),
+                points: (0..8)
+                    .map(|d| DamagePoint {
+                        time_unix_s: 1_736_899_200.0 + d as f64 * 30.0 * 86_400.0,
+                        damage: 0.01 + (0.04 - 0.025 * k as f64) * d as f64 / 7.0,
+                    })
+                    .collect(),
+            })
+            .collect(),
+        last_run: Some(LastRunView {
+            run: run.clone(),
+            stress: vec![decimated],
+            rainflow: Some(RangeHistogram {
+                hot_spot: "lift-arm lug".into(),
+                unit: "MPa".into(),
+                bins: range_histogram(&stress),
+            }),
+            comparisons: vec![SensorComparison {
+                sensor: "lift cylinder A pressure".into(),
+                quantity: "pressure".into(),
+                unit: "bar".into(),
+                time_s,
+                measured,
+                model,
+            }],
+        }),
+    };
+    let run_view = RunView {
+        tenant: tenant.clone(),
+        run,
+        asset_id: "asset-0".into(),
+        asset_serial: "CMM-0001".into(),
+        machine: "cmm-lift".into(),
+        failure: None,
+        progress: 1.0,
+        started_at: Some("2026-03-01T10:00:01Z".into()),
+        finished_at: Some("2026-03-01T10:00:03Z".into()),
+        duty_cycle_s: Some(60.0),
+        wall_time_s: Some(2.4),
+        drive_modes: vec![DriveModeRow {
+            input: "lift valve".into(),
+            mode: "valve".into(),
+        }],
+        fits: vec![SensorFitRow {
+            sensor: "lift cylinder A pressure".into(),
+            channel: "p_lift_a_bar".into(),
+            unit: "bar".into(),
+            rms_error: 2.1,
+            max_error: 6.3,
+            samples: 600,
+        }],
+        hot_spots: vec![HotSpotRunRow {
+            name: "lift-arm lug".into(),
+            max_stress_mpa: 117.0,
+            min_stress_mpa: 3.0,
+            damage: 1.2e-6,
+        }],
+    };
+    MemoryDashboardData {
+        tenants: vec![MemoryTenant {
+            api_key: KEY.into(),
+            tenant,
+            fleet,
+            assets: vec![asset],
+            runs: vec![run_view],
+        }],
+    }
+}
+
+/// Serves the dashboard on an ephemeral loopback port from a background runtime.
+fn start_server() -> SocketAddr {
+    let listener = std::net::TcpListener::bind("127.0.0.1:0").expect("bind loopback");
+    listener.set_nonblocking(true).expect("non-blocking listener");
+    let addr = listener.local_addr().expect("local address");
+    std::thread::spawn(move || {
+        let runtime = tokio::runtime::Builder::new_current_thread()
+            .enable_all()
+            .build()
+            .expect("runtime");
+        runtime.block_on(async move {
+            let listener = tokio::net::TcpListener::from_std(listener).expect("tokio listener");
+            let app: axum::Router = router(Arc::new(demo_data()));
+            axum::serve(listener, app).await.expect("serve");
+        });
+    });
+    addr
+}
+
+/// Chromium with a fresh profile and nothing that reaches the internet.
+fn chromium(profile: &Path, args: &[&str]) -> std::process::Output {
+    Command::new(CHROMIUM)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--hide-scrollbars",
+        ])
+        .arg(format!("--user-data-dir={}", profile.display()))
+        .args(args)
+        .output()
+        .expect("chromium runs")
+}
+
+/// The DOM of `url` after loading, as Chromium serialises it.
+fn dump_dom(profile: &Path, url: &str) -> String {
+    let output = chromium(profile, &["--dump-dom", url]);
+    assert!(
+        output.status.success(),
+        "chromium --dump-dom failed: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    String::from_utf8(output.stdout).expect("UTF-8 DOM")
+}
+
+/// A PNG screenshot of `url` at `width` x `height`; returns its path.
+fn screenshot(profile: &Path, url: &str, file: &Path, width: u32, height: u32) -> PathBuf {
+    let output = chromium(
+        profile,
+        &[
+            &format!("--screenshot={}", file.display()),
+            &format!("--window-size={width},{height}"),
+            url,
+        ],
+    );
+    assert!(
+        output.status.success(),
+        "chromium --screenshot failed: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let png = std::fs::read(file).expect("screenshot written");
+    assert!(png.starts_with(b"\x89PNG"), "{} is not a PNG", file.display());
+    assert!(png.len() > 10_000, "screenshot {} looks blank", file.display());
+    file.to_path_buf()
+}
+
+/// The `d` attributes of the chart lines in a DOM.
+fn series_paths(dom: &str) -> Vec<&str> {
+    dom.match_indices(r#"class="series" d=""#)
+        .map(|(i, m)| {
+            let rest = &dom[i + m.len()..];
+            &rest[..rest.find('"').expect("closing quote")]
+        })
+        .collect()
+}
+
+/// Fleet rows and links, chart paths on the asset page and the run's tables
+/// survive a real browser's parse; screenshots at 1280x900 and 390x844 (a phone).
+#[test]
+fn dashboard_renders_in_headless_chromium() {
+    if !Path::new(CHROMIUM).exists() {
+        let message = format!("{CHROMIUM} is missing: apt-get install -y chromium chromium-driver");
+        if std::env::var("CI").is_ok_and(|v| v == "true") {
+            panic!("{message}");
+        }
+        eprintln!("skipping the browser test: {message}");
+        return;
+    }
+    let addr = start_server();
+    let out_dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("dashboard-browser");
+    std::fs::create_dir_all(&out_dir).expect("screenshot directory");
+    let profile = out_dir.join(format!("profile-{}", std::process::id()));
+    let base = format!("http://{addr}");
+
+    // The key in the address logs in (cookie) and redirects to the fleet page.
+    let fleet = dump_dom(&profile, &format!("{base}/?key={KEY}"));
+    assert_eq!(
+        fleet.matches("<tr data-asset=").count(),
+        3,
+        "three fleet rows:\n{fleet}"
+    );
+    for text in [
+        "CMM-0001",
+        "CMM-0002",
+        "HL-0007",
+        "lift-arm lug",
+        "5.00 %",
+        "until 2045-06-30",
+    ] {
+        assert!(fleet.contains(text), "fleet page lacks {text}");
+    }
+    assert!(fleet.contains(r#"href="/assets/asset-0""#));
+
+    // The profile now holds the session cookie: the asset page opens without the key.
+    let asset = dump_dom(&profile, &format!("{base}/assets/asset-0"));
+    assert_eq!(
+        asset.matches("<svg").count(),
+        4,
+        "damage, stress, rainflow, comparison charts"
+    );
+    let paths = series_paths(&asset);
+    // Two damage histories, one stress series, measured and model pressure.
+    assert_eq!(paths.len(), 5, "{paths:?}");
+    assert!(paths.iter().all(|d| d.starts_with('M') && d.contains('L')));
+    assert!(asset.contains(r#"class="band""#) && asset.contains(r#"class="bar""#));
+    assert!(!asset.contains("NaN"));
+
+    let run = dump_dom(&profile, &format!("{base}/runs/run-1"));
+    assert!(run.contains("p_lift_a_bar") && run.contains("2.100 bar") && run.contains("117.0 MPa"));
+
+    // Without the cookie (a fresh profile) the fleet page sends the browser to the login form.
+    let login = dump_dom(
+        &out_dir.join(format!("fresh-{}", std::process::id())),
+        &format!("{base}/"),
+    );
+    assert!(login.contains(r#"action="/login""#));
+
+    for (page, path) in [("fleet", "/"), ("asset", "/assets/asset-0"), ("run", "/runs/run-1")] {
+        let url = format!("{base}{path}");
+        let desktop = screenshot(&profile, &url, &out_dir.join(format!("{page}-desktop.png")), 1280, 900);
+        let phone = screenshot(&profile, &url, &out_dir.join(format!("{page}-phone.png")), 390, 844);
+        eprintln!("screenshots: {} {}", desktop.display(), phone.display());
+    }
+    // A long phone screenshot shows the whole asset page.
+    screenshot(
+        &profile,
+        &format!("{base}/assets/asset-0"),
+        &out_dir.join("asset-phone-full.png"),
+        390,
+        3200,
+    );
+}
