@@ -1,8 +1,10 @@
 //! The Hydrotwin service side: command line, telemetry tables, the store,
-//! the job worker and the HTTP API. No physics here: that is `hydrotwin-core`.
+//! the job worker, the HTTP API, the dashboard and Rerun recordings. No
+//! physics here: that is `hydrotwin-core`.
 
 pub mod api;
 pub mod cli;
+pub mod dashboard;
 pub mod jobs;
 pub mod machine_source;
 pub mod recording;
