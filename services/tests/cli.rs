@@ -23,10 +23,15 @@ fn hydrotwin(args: &[&str], stdin: Option<&str>) -> Output {
 }
 
 /// A file in a per-test temporary directory.
-fn file(test: &str, name: &str, contents: &str) -> PathBuf {
+/// A fresh scratch directory for one test.
+fn test_dir(test: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("hydrotwin-cli-{}-{test}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(name);
+    dir
+}
+
+fn file(test: &str, name: &str, contents: &str) -> PathBuf {
+    let path = test_dir(test).join(name);
     std::fs::write(&path, contents).unwrap();
     path
 }
@@ -582,8 +587,7 @@ fn machine_show_is_verbatim_and_round_trips_through_the_loader() {
 /// so no progress is drawn.
 #[test]
 fn simulate_rrd_writes_a_rerun_recording_of_the_run() {
-    let dir = file("rrd", "placeholder", "");
-    let dir = dir.parent().unwrap();
+    let dir = test_dir("rrd");
     let out = dir.join("run.csv");
     let rrd = dir.join("run.rrd");
     let o = hydrotwin(
