@@ -1,19 +1,25 @@
 //! The dashboard in headless Chromium: a server on 127.0.0.1 serves a demo
 //! tenant; Chromium loads the fleet, asset and run pages, the DOM is checked
 //! (fleet table rows, SVG charts with paths) and screenshots are saved at a
-//! desktop and a phone window size under the test's target directory.
+//! desktop and a phone window size under the test's target directory. Once
+//! over view models held in memory, once over the real `hydrotwin serve
+//! --demo` process on a temporary SQLite file, whose pages must show the
+//! numbers its JSON API reports.
 //!
 //! Without Chromium the test fails under `CI=true` and prints a skip notice
 //! otherwise (`apt-get install -y chromium chromium-driver`).
 
+use std::io::{BufRead, BufReader};
 use std::net::SocketAddr;
 use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::process::{Child, Command, Stdio};
 use std::sync::Arc;
+use std::time::{Duration, Instant};
 
 use hydrotwin_core::fatigue::{count_reversals, extract_reversals};
 use hydrotwin_service::dashboard::view_model::*;
 use hydrotwin_service::dashboard::{MemoryDashboardData, MemoryTenant, router};
+use serde_json::Value;
 
 const CHROMIUM: &str = "/usr/bin/chromium";
 const KEY: &str = "ht_demo_browser_key";
@@ -271,16 +277,24 @@ fn series_paths(dom: &str) -> Vec<&str> {
         .collect()
 }
 
+/// Whether Chromium is there; without it the test fails under `CI=true` and is skipped otherwise.
+fn chromium_available() -> bool {
+    if Path::new(CHROMIUM).exists() {
+        return true;
+    }
+    let message = format!("{CHROMIUM} is missing: apt-get install -y chromium chromium-driver");
+    if std::env::var("CI").is_ok_and(|v| v == "true") {
+        panic!("{message}");
+    }
+    eprintln!("skipping the browser test: {message}");
+    false
+}
+
 /// Fleet rows and links, chart paths on the asset page and the run's tables
 /// survive a real browser's parse; screenshots at 1280x900 and 390x844 (a phone).
 #[test]
 fn dashboard_renders_in_headless_chromium() {
-    if !Path::new(CHROMIUM).exists() {
-        let message = format!("{CHROMIUM} is missing: apt-get install -y chromium chromium-driver");
-        if std::env::var("CI").is_ok_and(|v| v == "true") {
-            panic!("{message}");
-        }
-        eprintln!("skipping the browser test: {message}");
+    if !chromium_available() {
         return;
     }
     let addr = start_server();
@@ -346,4 +360,234 @@ fn dashboard_renders_in_headless_chromium() {
         390,
         3200,
     );
+}
+
+/// `hydrotwin serve --demo` on a temporary SQLite file, killed (and the file
+/// removed) on drop.
+struct DemoServer {
+    child: Child,
+    dir: PathBuf,
+    base: String,
+    key: String,
+}
+
+impl DemoServer {
+    fn start() -> DemoServer {
+        let dir = std::env::temp_dir().join(format!("hydrotwin-browser-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).expect("temporary directory");
+        let database = format!("sqlite://{}", dir.join("demo.db").display());
+        let mut child = Command::new(env!("CARGO_BIN_EXE_hydrotwin"))
+            .args([
+                "serve",
+                "--demo",
+                "--addr",
+                "127.0.0.1:0",
+                "--workers",
+                "2",
+                "--database",
+            ])
+            .arg(&database)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("hydrotwin serve starts");
+        let mut reader = BufReader::new(child.stdout.take().expect("stdout"));
+        let mut line = |prefix: &str| {
+            let mut text = String::new();
+            reader.read_line(&mut text).expect("a printed line");
+            text.trim()
+                .strip_prefix(prefix)
+                .unwrap_or_else(|| panic!("expected {prefix:?}, got {text:?}"))
+                .to_string()
+        };
+        let base = line("listening on ");
+        let key = line("demo tenant key: ");
+        DemoServer { child, dir, base, key }
+    }
+
+    /// GET of the JSON API with the demo key.
+    fn api(&self, path: &str) -> Value {
+        let response = ureq::get(&format!("{}/api/v1{path}", self.base))
+            .header("Authorization", &format!("Bearer {}", self.key))
+            .call()
+            .unwrap_or_else(|e| panic!("GET {path}: {e}"));
+        serde_json::from_str(&response.into_body().read_to_string().expect("body")).expect("JSON")
+    }
+
+    /// Waits until every run of every asset is done.
+    fn wait_for_runs(&self, assets: &[Value]) -> Vec<Value> {
+        let start = Instant::now();
+        let mut done = Vec::new();
+        for asset in assets {
+            let id = asset["id"].as_str().expect("asset id");
+            for run in self.api(&format!("/assets/{id}/runs")).as_array().expect("runs") {
+                let run_id = run["id"].as_str().expect("run id");
+                loop {
+                    let view = self.api(&format!("/runs/{run_id}"));
+                    match view["status"].as_str() {
+                        Some("done") => {
+                            done.push(view);
+                            break;
+                        }
+                        Some("failed") => panic!("demo run failed: {view}"),
+                        _ => {}
+                    }
+                    assert!(start.elapsed() < Duration::from_secs(180), "demo runs unfinished");
+                    std::thread::sleep(Duration::from_millis(200));
+                }
+            }
+        }
+        done
+    }
+}
+
+impl Drop for DemoServer {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+        let _ = std::fs::remove_dir_all(&self.dir);
+    }
+}
+
+/// The page's way of showing a damage fraction (`0.1234` -> `12.34 %`).
+fn percent(fraction: f64) -> String {
+    format!("{:.2} %", fraction * 100.0)
+}
+
+/// The page's way of showing hours: rounded, thin spaces between groups of three digits.
+fn hours(h: f64) -> String {
+    let digits = (h.round() as i64).to_string();
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i).is_multiple_of(3) {
+            out.push('\u{2009}');
+        }
+        out.push(c);
+    }
+    format!("{out} h")
+}
+
+/// The HTML of the fleet table row of an asset.
+fn fleet_row<'a>(dom: &'a str, asset_id: &str) -> &'a str {
+    let start = dom
+        .find(&format!(r#"<tr data-asset="{asset_id}""#))
+        .unwrap_or_else(|| panic!("no fleet row for {asset_id}"));
+    let end = dom[start..].find("</tr>").expect("row end");
+    &dom[start..start + end]
+}
+
+/// The hot spot with the least remaining life (no damage rate: unlimited),
+/// among equal lives the most damaged: the fleet table's rule, on the API's figures.
+fn worst(hot_spots: &[Value]) -> Option<&Value> {
+    let hours = |h: &Value| h["remaining_hours"].as_f64().unwrap_or(f64::INFINITY);
+    let damage = |h: &Value| h["damage"].as_f64().expect("damage");
+    hot_spots.iter().min_by(|a, b| {
+        hours(a)
+            .partial_cmp(&hours(b))
+            .expect("ordered hours")
+            .then(damage(b).partial_cmp(&damage(a)).expect("ordered damage"))
+    })
+}
+
+/// The real service with its demo tenant: Chromium logs in with the printed
+/// key; the fleet table has a row per demo asset whose worst hot spot,
+/// damage, remaining life and end-of-life date are the API's
+/// `/assets/{id}/life` figures as the page formats them; the asset page of
+/// the run asset shows every hot spot's damage from the API and a chart per
+/// stress set, rainflow, damage history and sensor; the run page shows the
+/// run summary's fits and stresses; screenshots as above (`real-*.png`).
+#[test]
+fn real_demo_service_dashboard_shows_the_api_figures() {
+    if !chromium_available() {
+        return;
+    }
+    let server = DemoServer::start();
+    let assets = server.api("/assets").as_array().expect("assets").clone();
+    assert!(!assets.is_empty());
+    let runs = server.wait_for_runs(&assets);
+    assert!(!runs.is_empty(), "the demo runs at least one duty cycle");
+
+    let out_dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("dashboard-browser");
+    std::fs::create_dir_all(&out_dir).expect("screenshot directory");
+    let profile = out_dir.join(format!("real-profile-{}", std::process::id()));
+    let fleet = dump_dom(&profile, &format!("{}/?key={}", server.base, server.key));
+    assert_eq!(fleet.matches("<tr data-asset=").count(), assets.len(), "{fleet}");
+    for asset in &assets {
+        let id = asset["id"].as_str().expect("asset id");
+        let row = fleet_row(&fleet, id);
+        assert!(row.contains(asset["serial"].as_str().expect("serial")), "{row}");
+        assert!(row.contains(asset["machine"].as_str().expect("machine")), "{row}");
+        let life = server.api(&format!("/assets/{id}/life"));
+        match worst(life["hot_spots"].as_array().expect("hot spots")) {
+            Some(spot) => {
+                assert!(row.contains(spot["hot_spot"].as_str().expect("name")), "{row}");
+                let damage = percent(spot["damage"].as_f64().expect("damage"));
+                assert!(row.contains(&damage), "{damage} not in {row}");
+                if let Some(h) = spot["remaining_hours"].as_f64() {
+                    assert!(row.contains(&hours(h)), "{} not in {row}", hours(h));
+                }
+                if let Some(date) = spot["end_of_life"].as_str() {
+                    assert!(row.contains(&format!("until {date}")), "{date} not in {row}");
+                }
+            }
+            None => assert!(row.contains('–'), "{row}"),
+        }
+    }
+    assert!(!fleet.contains("NaN"));
+
+    let run = &runs[0];
+    let (asset_id, run_id) = (
+        run["asset_id"].as_str().expect("asset"),
+        run["id"].as_str().expect("run"),
+    );
+    let summary = &run["summary"];
+    let asset = dump_dom(&profile, &format!("{}/assets/{asset_id}", server.base));
+    let life = server.api(&format!("/assets/{asset_id}/life"));
+    for spot in life["hot_spots"].as_array().expect("hot spots") {
+        assert!(asset.contains(spot["hot_spot"].as_str().expect("name")));
+        assert!(asset.contains(&percent(spot["damage"].as_f64().expect("damage"))));
+    }
+    let sensors = summary["sensors"].as_array().expect("sensors");
+    assert_eq!(
+        asset.matches("<svg").count(),
+        3 + sensors.len(),
+        "damage, stress, rainflow and one comparison per sensor"
+    );
+    assert!(asset.contains(r#"class="bar""#) && !asset.contains("NaN"));
+    assert!(series_paths(&asset).len() >= summary["hot_spots"].as_array().expect("spots").len() + 2 * sensors.len());
+
+    let run_page = dump_dom(&profile, &format!("{}/runs/{run_id}", server.base));
+    for fit in sensors {
+        let unit = fit["unit"].as_str().expect("unit");
+        assert!(run_page.contains(fit["channel"].as_str().expect("channel")));
+        let rms = format!("{:.3} {unit}", fit["rms_error"].as_f64().expect("rms"));
+        assert!(run_page.contains(&rms), "{rms}");
+    }
+    for spot in summary["hot_spots"].as_array().expect("spots") {
+        let max = format!("{:.1} MPa", spot["max_stress_mpa"].as_f64().expect("max"));
+        assert!(run_page.contains(&max), "{max}");
+    }
+
+    for (page, path) in [
+        ("fleet", "/".to_string()),
+        ("asset", format!("/assets/{asset_id}")),
+        ("run", format!("/runs/{run_id}")),
+    ] {
+        let url = format!("{}{path}", server.base);
+        screenshot(
+            &profile,
+            &url,
+            &out_dir.join(format!("real-{page}-desktop.png")),
+            1280,
+            900,
+        );
+        screenshot(
+            &profile,
+            &url,
+            &out_dir.join(format!("real-{page}-phone.png")),
+            390,
+            844,
+        );
+    }
 }

@@ -51,6 +51,11 @@ struct Server {
 
 impl Server {
     fn start(database: &str, extra: &[&str]) -> Server {
+        Self::start_printing(database, extra, 1).0
+    }
+
+    /// Starts the service and returns the first `lines` lines it prints.
+    fn start_printing(database: &str, extra: &[&str], lines: usize) -> (Server, Vec<String>) {
         let mut child = Command::new(BIN)
             .args([
                 "serve",
@@ -66,16 +71,19 @@ impl Server {
             .stderr(Stdio::null())
             .spawn()
             .expect("hydrotwin serve starts");
-        let mut line = String::new();
-        BufReader::new(child.stdout.take().unwrap())
-            .read_line(&mut line)
-            .unwrap();
-        let base = line
-            .trim()
+        let mut reader = BufReader::new(child.stdout.take().unwrap());
+        let printed: Vec<String> = (0..lines)
+            .map(|_| {
+                let mut line = String::new();
+                reader.read_line(&mut line).unwrap();
+                line.trim().to_string()
+            })
+            .collect();
+        let base = printed[0]
             .strip_prefix("listening on ")
-            .unwrap_or_else(|| panic!("unexpected first line {line:?}"))
+            .unwrap_or_else(|| panic!("unexpected first line {:?}", printed[0]))
             .to_string();
-        Server { child, base }
+        (Server { child, base }, printed)
     }
 
     fn kill9(mut self) {
@@ -436,4 +444,179 @@ fn killed_service_resumes_its_runs_exactly_once() {
     assert!(hot_spots > 0);
     assert_eq!(history.len(), hot_spots, "one damage point per hot spot: {life}");
     assert!(history.iter().all(|p| p["run_id"] == run.as_str()));
+}
+
+/// GET of raw bytes: status, content type and body.
+fn get_bytes(url: &str, key: &str) -> (u16, String, Vec<u8>) {
+    let response = agent()
+        .get(url)
+        .header("Authorization", &format!("Bearer {key}"))
+        .call()
+        .unwrap_or_else(|e| panic!("GET {url}: {e}"));
+    let status = response.status().as_u16();
+    let content_type = response
+        .headers()
+        .get("content-type")
+        .and_then(|v| v.to_str().ok())
+        .unwrap_or_default()
+        .to_string();
+    let bytes = response.into_body().read_to_vec().unwrap();
+    (status, content_type, bytes)
+}
+
+/// A finished cmm-lift run (tests/data/cmm-lift-duty-1.csv): its recording
+/// downloads as application/octet-stream and decodes with Rerun's decoder
+/// (`recording::read_summary`) with the structure and every hot spot's stress
+/// at every output time; its sensor series reproduce the run's fit (RMS
+/// difference relative 1e-12, same sample count) and decimate to the raw
+/// extremes; another tenant gets 404 JSON; the OpenAPI document lists both.
+#[test]
+fn recording_downloads_and_sensor_series_match_the_fit() {
+    let dir = TempDir::new("recording");
+    let db = dir.database();
+    let key = create_key(&db, "acme");
+    let other = create_key(&db, "globex");
+    let server = Server::start(&db, &[]);
+    let asset = create_asset(&server, &key, "cmm-lift");
+    let (status, accepted) = post_csv(
+        &server,
+        &format!("/api/v1/assets/{asset}/duty-cycles"),
+        &key,
+        &data("cmm-lift-duty-1.csv"),
+        None,
+    );
+    assert_eq!(status, 202, "{accepted}");
+    let run = accepted["run_id"].as_str().unwrap().to_string();
+    let view = wait_done(&server, &key, &run);
+    let summary = &view["summary"];
+
+    let url = format!("{}/api/v1/runs/{run}/recording.rrd", server.base);
+    let (status, content_type, bytes) = get_bytes(&url, &key);
+    assert_eq!((status, content_type.as_str()), (200, "application/octet-stream"));
+    let recording = hydrotwin_service::recording::read_summary(&bytes).unwrap();
+    let samples = summary["samples"].as_u64().unwrap() as usize;
+    let beams = hydrotwin_service::recording::entity_paths::segments(hydrotwin_service::recording::SegmentKind::Beam);
+    assert_eq!(recording.entities[beams].times_s.len(), samples, "{beams}");
+    for h in summary["hot_spots"].as_array().unwrap() {
+        let path = hydrotwin_service::recording::entity_paths::hot_spot_stress(h["id"].as_str().unwrap());
+        let entity = recording
+            .entities
+            .get(&path)
+            .unwrap_or_else(|| panic!("{path} missing"));
+        assert_eq!(entity.times_s.len(), samples, "{path}");
+    }
+    let (status, body) = get(&server, &format!("/api/v1/runs/{run}/recording.rrd"), &other);
+    assert_eq!((status, body["error"].as_str()), (404, Some("not_found")), "{body}");
+
+    let fits = summary["sensors"].as_array().unwrap();
+    assert!(!fits.is_empty());
+    let (status, names) = get(&server, &format!("/api/v1/runs/{run}/sensors"), &key);
+    assert_eq!(status, 200, "{names}");
+    let mut expected: Vec<&str> = fits.iter().map(|f| f["sensor"].as_str().unwrap()).collect();
+    expected.sort();
+    assert_eq!(names, json!(expected));
+    for fit in fits {
+        let sensor = fit["sensor"].as_str().unwrap();
+        let path = format!("/api/v1/runs/{run}/sensors/{sensor}/series");
+        let (status, series) = get(&server, &path, &key);
+        assert_eq!(status, 200, "{series}");
+        assert_eq!(series["unit"], fit["unit"]);
+        assert_eq!(series["channel"], fit["channel"]);
+        let (measured, model) = (floats(&series["measured"]), floats(&series["model"]));
+        assert_eq!(measured.len() as u64, fit["samples"].as_u64().unwrap());
+        let sum2: f64 = model.iter().zip(&measured).map(|(m, x)| (m - x) * (m - x)).sum();
+        let rms = (sum2 / measured.len() as f64).sqrt();
+        let expected = fit["rms_error"].as_f64().unwrap();
+        assert!(
+            (rms - expected).abs() <= 1e-12 * expected,
+            "{sensor}: {rms} vs {expected}"
+        );
+        let (_, decimated) = get(&server, &format!("{path}?buckets=6"), &key);
+        let buckets = decimated["buckets"].as_array().unwrap();
+        assert!(buckets.len() <= 6 && decimated["measured"].is_null());
+        let top = buckets
+            .iter()
+            .map(|b| b["measured_max"].as_f64().unwrap())
+            .fold(f64::MIN, f64::max);
+        assert_eq!(top, measured.iter().copied().fold(f64::MIN, f64::max));
+        let (status, body) = get(&server, &path, &other);
+        assert_eq!((status, body["error"].as_str()), (404, Some("not_found")));
+    }
+    let (status, body) = get(&server, &format!("/api/v1/runs/{run}/sensors/no-such/series"), &key);
+    assert_eq!((status, body["error"].as_str()), (404, Some("not_found")), "{body}");
+
+    let (_, doc) = call("GET", &format!("{}/api/v1/openapi.json", server.base), None, None, None);
+    let download = &doc["paths"]["/api/v1/runs/{id}/recording.rrd"]["get"]["responses"];
+    assert!(
+        download["200"]["content"]["application/octet-stream"].is_object(),
+        "{download}"
+    );
+    assert!(doc["paths"]["/api/v1/runs/{id}/sensors/{sensor}/series"]["get"].is_object());
+}
+
+/// A run that has not been simulated yet (an API-only service runs no jobs)
+/// has no recording: 404 with the JSON error `not_available`.
+#[test]
+fn recording_of_a_queued_run_is_not_available() {
+    let dir = TempDir::new("queued-recording");
+    let db = dir.database();
+    let key = create_key(&db, "acme");
+    let server = Server::start(&db, &["--api-only"]);
+    let asset = create_asset(&server, &key, "cmm-lift");
+    let (status, accepted) = post_csv(
+        &server,
+        &format!("/api/v1/assets/{asset}/duty-cycles"),
+        &key,
+        &data("cmm-lift-duty-1.csv"),
+        None,
+    );
+    assert_eq!(status, 202, "{accepted}");
+    let run = accepted["run_id"].as_str().unwrap();
+    let (status, body) = get(&server, &format!("/api/v1/runs/{run}/recording.rrd"), &key);
+    assert_eq!((status, body["error"].as_str()), (404, Some("not_available")), "{body}");
+    assert!(body["message"].as_str().unwrap().contains("queued"), "{body}");
+}
+
+/// `serve --demo` prints its address and a demo key; with that key the API
+/// lists one asset per built-in machine, every demo run finishes, and a
+/// finished run's asset has life figures; the dashboard at `/` opens with the
+/// key's session cookie and lists every demo asset.
+#[test]
+fn serve_demo_prints_its_key_and_finishes_the_demo_runs() {
+    let dir = TempDir::new("demo");
+    let (server, printed) = Server::start_printing(&dir.database(), &["--demo"], 2);
+    assert!(server.base.starts_with("http://127.0.0.1:"), "{printed:?}");
+    let key = printed[1]
+        .strip_prefix("demo tenant key: ")
+        .unwrap_or_else(|| panic!("no key line: {printed:?}"))
+        .to_string();
+    assert!(key.starts_with("ht_") && key.len() == 67, "{key}");
+    let (status, assets) = get(&server, "/api/v1/assets", &key);
+    assert_eq!(status, 200, "{assets}");
+    let assets = assets.as_array().unwrap().clone();
+    assert_eq!(assets.len(), builtin::BUILTINS.len());
+    let mut done = 0;
+    for asset in &assets {
+        let id = asset["id"].as_str().unwrap();
+        let (_, runs) = get(&server, &format!("/api/v1/assets/{id}/runs"), &key);
+        for run in runs.as_array().unwrap() {
+            wait_done(&server, &key, run["id"].as_str().unwrap());
+            done += 1;
+            let (status, life) = get(&server, &format!("/api/v1/assets/{id}/life"), &key);
+            assert_eq!(status, 200, "{life}");
+            assert!(!life["hot_spots"].as_array().unwrap().is_empty(), "{life}");
+        }
+    }
+    assert!(done >= 1, "the demo runs at least the cmm-lift duty cycle");
+    let cookie = format!("hydrotwin_key={key}");
+    let response = agent()
+        .get(&format!("{}/", server.base))
+        .header("Cookie", &cookie)
+        .call()
+        .unwrap();
+    assert_eq!(response.status().as_u16(), 200);
+    let html = response.into_body().read_to_string().unwrap();
+    assert_eq!(html.matches("<tr data-asset=").count(), assets.len(), "{html}");
+    let (status, _) = get(&server, "/api/v1/assets", "ht_not_a_key");
+    assert_eq!(status, 401);
 }

@@ -7,7 +7,9 @@ mod life;
 mod machines;
 mod openapi;
 mod rainflow;
+mod recording;
 mod runs;
+mod sensors;
 mod series;
 pub mod upload;
 
@@ -16,7 +18,10 @@ use axum::routing::{get, post};
 
 use crate::server::AppState;
 
+pub use life::today;
 pub use openapi::ApiDoc;
+pub use rainflow::{cycles_of, range_histogram};
+pub use series::decimate;
 
 /// The /api/v1 routes.
 pub fn routes() -> Router<AppState> {
@@ -36,4 +41,7 @@ pub fn routes() -> Router<AppState> {
         .route("/runs/{id}/series", get(series::names))
         .route("/runs/{id}/series/{hot_spot}", get(series::series))
         .route("/runs/{id}/rainflow/{hot_spot}", get(rainflow::rainflow))
+        .route("/runs/{id}/sensors", get(sensors::names))
+        .route("/runs/{id}/sensors/{sensor}/series", get(sensors::series))
+        .route("/runs/{id}/recording.rrd", get(recording::recording))
 }

@@ -25,6 +25,9 @@ use utoipa::OpenApi;
         super::series::names,
         super::series::series,
         super::rainflow::rainflow,
+        super::sensors::names,
+        super::sensors::series,
+        super::recording::recording,
         super::life::life,
     ),
     components(schemas(crate::server::ErrorBody))

@@ -4,7 +4,7 @@
 
 use axum::Json;
 use axum::extract::{Path, Query, State};
-use hydrotwin_core::fatigue::{Bins, Cycle, RainflowCounter, RangeHistogram, RangeMeanMatrix};
+use hydrotwin_core::fatigue::{Bins, Cycle, CycleSink, RainflowCounter, RangeHistogram, RangeMeanMatrix};
 use serde::{Deserialize, Serialize};
 
 use super::runs::tenant_run;
@@ -45,6 +45,21 @@ pub fn cycles_of(stress_mpa: &[f64]) -> Result<Vec<Cycle>, String> {
     Ok(cycles)
 }
 
+/// Upper edge of the range bins: just above the largest range (1 MPa without cycles).
+pub fn range_top(cycles: &[Cycle]) -> f64 {
+    let max_range = cycles.iter().map(|c| c.range).fold(0.0, f64::max);
+    if max_range > 0.0 { max_range * (1.0 + 1e-9) } else { 1.0 }
+}
+
+/// The cycles in `n` uniform range bins from 0 to [`range_top`].
+pub fn range_histogram(cycles: &[Cycle], n: usize) -> Result<RangeHistogram, String> {
+    let mut histogram = RangeHistogram::new(Bins::uniform(0.0, range_top(cycles), n).map_err(|e| e.to_string())?);
+    for c in cycles {
+        histogram.cycle(c);
+    }
+    Ok(histogram)
+}
+
 #[utoipa::path(get, path = "/api/v1/runs/{id}/rainflow/{hot_spot}",
     params(("id" = String, Path), ("hot_spot" = String, Path), RainflowQuery),
     responses((status = 200, body = RainflowView), (status = 404, body = crate::server::ErrorBody)))]
@@ -64,22 +79,19 @@ pub async fn rainflow(
     let nm = query.mean_bins.unwrap_or(10).clamp(1, 200);
     let mpa: Vec<f64> = stress.iter().map(|s| s * 1e-6).collect();
     let cycles = cycles_of(&mpa).map_err(ApiError::internal)?;
-    let max_range = cycles.iter().map(|c| c.range).fold(0.0, f64::max);
     let (lo, hi) = mpa
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), s| (a.min(*s), b.max(*s)));
-    let top = if max_range > 0.0 { max_range * (1.0 + 1e-9) } else { 1.0 };
+    let top = range_top(&cycles);
     let (mlo, mhi) = if hi > lo {
         (lo, hi + (hi - lo) * 1e-9)
     } else {
         (lo - 1.0, lo + 1.0)
     };
     let bins = |a: f64, b: f64, n: usize| Bins::uniform(a, b, n).map_err(|e| ApiError::internal(e.to_string()));
-    let mut histogram = RangeHistogram::new(bins(0.0, top, nr)?);
+    let histogram = range_histogram(&cycles, nr).map_err(ApiError::internal)?;
     let mut matrix = RangeMeanMatrix::new(bins(0.0, top, nr)?, bins(mlo, mhi, nm)?);
     for c in &cycles {
-        use hydrotwin_core::fatigue::CycleSink;
-        histogram.cycle(c);
         matrix.cycle(c);
     }
     Ok(Json(RainflowView {

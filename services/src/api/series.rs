@@ -49,6 +49,15 @@ pub struct SeriesView {
     pub buckets: Option<Vec<Bucket>>,
 }
 
+/// The indices of the sorted times within `[from_s, to_s]` (open ends: no limit).
+pub fn window(time_s: &[f64], from_s: Option<f64>, to_s: Option<f64>) -> std::ops::Range<usize> {
+    let from = from_s.unwrap_or(f64::NEG_INFINITY);
+    let to = to_s.unwrap_or(f64::INFINITY);
+    let lo = time_s.partition_point(|t| *t < from);
+    let hi = time_s.partition_point(|t| *t <= to).max(lo);
+    lo..hi
+}
+
 /// Splits samples into at most `n` buckets of consecutive samples, min/max each.
 pub fn decimate(time_s: &[f64], values: &[f64], n: usize) -> Vec<Bucket> {
     if values.is_empty() || n == 0 {
@@ -108,11 +117,11 @@ pub async fn series(
         .await?
         .ok_or_else(|| ApiError::not_found(format!("hot spot {hot_spot} in run {id}")))?;
     let time = state.store.series(&id, "time_s").await?.unwrap_or_default();
-    let from = query.from_s.unwrap_or(f64::NEG_INFINITY);
-    let to = query.to_s.unwrap_or(f64::INFINITY);
-    let lo = time.partition_point(|t| *t < from);
-    let hi = time.partition_point(|t| *t <= to).max(lo);
-    let (time, stress) = (&time[lo..hi], &stress[lo..hi.min(stress.len())]);
+    let range = window(&time, query.from_s, query.to_s);
+    let (time, stress) = (
+        &time[range.clone()],
+        &stress[range.start.min(stress.len())..range.end.min(stress.len())],
+    );
     let csv = match query.format.as_deref() {
         None | Some("json") => false,
         Some("csv") => true,

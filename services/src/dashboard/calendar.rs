@@ -11,6 +11,20 @@ pub fn date_of_unix_seconds(unix_s: f64) -> String {
     format!("{year:04}-{month:02}-{day:02}")
 }
 
+/// The RFC 3339 UTC timestamp (`YYYY-MM-DDTHH:MM:SSZ`, whole seconds) of a
+/// Unix time in milliseconds.
+pub fn timestamp_of_unix_ms(unix_ms: i64) -> String {
+    let seconds = unix_ms.div_euclid(1000);
+    let (year, month, day) = civil_from_days(seconds.div_euclid(86_400));
+    let of_day = seconds.rem_euclid(86_400);
+    format!(
+        "{year:04}-{month:02}-{day:02}T{:02}:{:02}:{:02}Z",
+        of_day / 3600,
+        of_day % 3600 / 60,
+        of_day % 60
+    )
+}
+
 /// (year, month 1..=12, day 1..=31) of the day number counted from 1970-01-01.
 fn civil_from_days(days: i64) -> (i64, u32, u32) {
     let z = days + 719_468;
@@ -43,5 +57,15 @@ mod tests {
         assert_eq!(date_of_unix_seconds(1_709_251_199.0), "2024-02-29");
         assert_eq!(date_of_unix_seconds(1_709_251_200.0), "2024-03-01");
         assert_eq!(date_of_unix_seconds(-86_400.0), "1969-12-31");
+    }
+
+    /// The start of tests/data/cmm-lift-duty-1.csv, 1767592800 s, is
+    /// 2026-01-05 06:00:00 UTC (tests/data/README.md); milliseconds are cut,
+    /// and -1 ms is the last second of 1969.
+    #[test]
+    fn timestamp_of_unix_ms_matches_known_instants() {
+        assert_eq!(timestamp_of_unix_ms(1_767_592_800_000), "2026-01-05T06:00:00Z");
+        assert_eq!(timestamp_of_unix_ms(1_709_251_199_999), "2024-02-29T23:59:59Z");
+        assert_eq!(timestamp_of_unix_ms(-1), "1969-12-31T23:59:59Z");
     }
 }

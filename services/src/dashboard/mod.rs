@@ -2,7 +2,8 @@
 //! here (no scripts, no external resources), readable on a phone.
 //!
 //! Pages are pure functions of view models ([`view_model`]); a
-//! [`DashboardData`] source (the service's store, or [`MemoryDashboardData`])
+//! [`DashboardData`] source (the service's store, [`StoreDashboardData`], or
+//! [`MemoryDashboardData`])
 //! fills them per tenant, and [`router`] serves them.
 
 mod asset_page;
@@ -22,6 +23,7 @@ mod router;
 mod run_page;
 mod scale;
 mod session;
+mod store_data;
 pub mod view_model;
 
 #[cfg(test)]
@@ -36,3 +38,4 @@ pub use memory_data::{MemoryDashboardData, MemoryTenant};
 pub use router::router;
 pub use run_page::run_page;
 pub use session::COOKIE_NAME;
+pub use store_data::{CHART_POINTS, RAINFLOW_BINS, StoreDashboardData, decimated, worst_hot_spot};

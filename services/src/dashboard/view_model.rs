@@ -92,9 +92,10 @@ pub struct HotSpotLife {
     pub name: String,
     /// The S-N curve (detail category), e.g. `EC3 FAT 71`.
     pub curve: String,
-    /// Damage of the closed cycles counted so far, prior damage included (fraction).
+    /// Damage counted so far, prior damage included (fraction): the closed
+    /// cycles plus the open residue as half cycles, as `GET /api/v1/assets/{id}/life` reports it.
     pub damage: f64,
-    /// Damage the open residue would add if it closed now (reported apart, never added).
+    /// The part of `damage` due to the open residue (it changes as later cycles close it).
     pub residue_damage: f64,
     pub remaining_hours: Option<f64>,
     pub end_of_life: Option<String>,

@@ -1,5 +1,6 @@
 //! One run: the machine over the stored duty cycle (`twin::run`) on a
-//! blocking thread, its series and summary stored, its fatigue counted.
+//! blocking thread, its series, sensor series, recording and summary
+//! stored, its fatigue counted.
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -8,6 +9,7 @@ use std::time::Duration;
 use hydrotwin_core::twin::{self, RunOptions, RunOutput};
 
 use super::fatigue::count_run_into_asset;
+use super::run_artifacts::RunArtifacts;
 use super::summary::RunSummary;
 use crate::machine_source::resolve_machine;
 use crate::store::Store;
@@ -82,16 +84,19 @@ async fn simulate_and_store(
         wall_time_limit: limits.wall_time,
         ..RunOptions::default()
     };
-    let simulated = tokio::task::spawn_blocking(move || -> Result<RunOutput, String> {
+    let id = run_id.to_string();
+    let simulated = tokio::task::spawn_blocking(move || -> Result<(RunOutput, RunArtifacts), String> {
         let mut machine = machine_text.build()?;
-        twin::run(&mut machine, Some(&duty.duty), &options, &mut |p| {
+        let output = twin::run(&mut machine, Some(&duty.duty), &options, &mut |p| {
             fraction.store(p.fraction().to_bits(), Ordering::Relaxed);
         })
-        .map_err(|e| e.to_string())
+        .map_err(|e| e.to_string())?;
+        let artifacts = RunArtifacts::of(&id, &machine, &duty.duty, &output);
+        Ok((output, artifacts))
     })
     .await;
     reporter.abort();
-    let output = match simulated {
+    let (output, artifacts) = match simulated {
         Ok(result) => result?,
         Err(join) => return Err(format!("the simulation stopped unexpectedly: {join}")),
     };
@@ -103,6 +108,7 @@ async fn simulate_and_store(
             .await
             .map_err(db)?;
     }
+    artifacts.store(store, run_id).await.map_err(db)?;
     let mut summary = RunSummary::of(&asset.fields.machine, &output)?;
     let text = serde_json::to_string(&summary).map_err(|e| e.to_string())?;
     store.set_summary(run_id, &text).await.map_err(db)?;

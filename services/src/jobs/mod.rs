@@ -5,10 +5,12 @@
 
 mod execute;
 mod fatigue;
+mod run_artifacts;
 mod summary;
 mod worker;
 
 pub use execute::{RunLimits, execute_run};
 pub use fatigue::{HYSTERESIS_MPA, HotSpotLife, LIFE_WINDOW_HOURS, asset_life, count_run_into_asset};
+pub use run_artifacts::{RunArtifacts, recording_bytes, sensor_series};
 pub use summary::{HotSpotSummary, RunSummary, SensorSummary};
 pub use worker::{Jobs, Metrics, RUN_BUCKETS_S};

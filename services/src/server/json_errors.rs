@@ -1,6 +1,7 @@
 //! Responses that leave the router as errors without a JSON body (the 404
 //! fallback, 405, body-limit 413, extractor rejections) get the JSON error
-//! body; the original text becomes its message.
+//! body; the original text becomes its message. JSON errors and the
+//! dashboard's HTML error pages pass unchanged.
 
 use axum::body::to_bytes;
 use axum::http::header::CONTENT_TYPE;
@@ -16,12 +17,12 @@ pub async fn json_errors(response: Response) -> Response {
     if !(status.is_client_error() || status.is_server_error()) {
         return response;
     }
-    let is_json = response
+    let has_body = response
         .headers()
         .get(CONTENT_TYPE)
         .and_then(|v| v.to_str().ok())
-        .is_some_and(|v| v.starts_with("application/json"));
-    if is_json {
+        .is_some_and(|v| v.starts_with("application/json") || v.starts_with("text/html"));
+    if has_body {
         return response;
     }
     let (parts, body) = response.into_parts();

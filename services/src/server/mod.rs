@@ -22,6 +22,7 @@ use tokio::sync::watch;
 pub use error::{ApiError, ErrorBody};
 pub use state::{AppState, UploadLimits};
 
+use crate::dashboard::StoreDashboardData;
 use crate::jobs::{Jobs, Metrics, RunLimits};
 use crate::store::Store;
 
@@ -38,11 +39,14 @@ pub struct ServeConfig {
     pub demo: bool,
 }
 
-/// The router of the whole service on `state`.
+/// The router of the whole service on `state`: the JSON API under /api/v1,
+/// the dashboard at `/` (key login, one tenant per session), health and metrics.
 pub fn router(state: AppState) -> Router {
     let body_limit = state.limits.max_body_bytes;
+    let dashboard = Arc::new(StoreDashboardData::new(state.store.clone()));
     Router::new()
         .nest("/api/v1", crate::api::routes())
+        .merge(crate::dashboard::router(dashboard))
         .route("/healthz", get(healthz))
         .route("/metrics", get(metrics::metrics))
         .fallback(fallback)

@@ -11,7 +11,9 @@ mod fatigue;
 mod ids;
 mod machines;
 mod migrations;
+mod recordings;
 mod runs;
+mod sensor_series;
 mod series;
 mod tenants;
 
@@ -26,7 +28,9 @@ pub use error::StoreError;
 pub use fatigue::{DamagePoint, FatigueRow};
 pub use ids::{new_id, new_key, now_ms, sha256_hex};
 pub use machines::StoredMachine;
+pub use recordings::RECORDING_CHUNK_BYTES;
 pub use runs::{Run, RunStatus};
+pub use sensor_series::SensorSeries;
 pub use series::{CHUNK_SAMPLES, decode_f64, encode_f64};
 pub use tenants::Tenant;
 
@@ -98,3 +102,5 @@ impl Store {
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_run_artifacts;

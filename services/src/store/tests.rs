@@ -6,7 +6,7 @@ use hydrotwin_core::twin::{Channel, DutyCycle};
 use super::*;
 
 /// The backends to test: a fresh SQLite file, and PostgreSQL when configured.
-async fn stores() -> Vec<(Store, Option<tempdir::TempDir>)> {
+pub(super) async fn stores() -> Vec<(Store, Option<tempdir::TempDir>)> {
     let dir = tempdir::TempDir::new();
     let mut out = vec![(
         Store::open(&format!("sqlite://{}", dir.path().join("t.db").display()))
@@ -20,7 +20,7 @@ async fn stores() -> Vec<(Store, Option<tempdir::TempDir>)> {
     out
 }
 
-mod tempdir {
+pub(super) mod tempdir {
     /// A temporary directory removed on drop.
     pub struct TempDir(std::path::PathBuf);
     impl TempDir {
@@ -40,7 +40,7 @@ mod tempdir {
     }
 }
 
-fn duty() -> DutyCycle {
+pub(super) fn duty() -> DutyCycle {
     DutyCycle {
         time_s: vec![0.0, 0.5, 1.0],
         channels: vec![Channel {
@@ -50,7 +50,7 @@ fn duty() -> DutyCycle {
     }
 }
 
-async fn asset(store: &Store, tenant: &str) -> Asset {
+pub(super) async fn asset(store: &Store, tenant: &str) -> Asset {
     store
         .create_asset(
             tenant,

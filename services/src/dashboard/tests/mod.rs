@@ -4,3 +4,4 @@ mod charts;
 mod fixture;
 mod pages;
 mod routes;
+mod store_data;

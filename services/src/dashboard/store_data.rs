@@ -1,0 +1,362 @@
+//! The dashboard's data from the service's store: keys resolve through the
+//! store's hashed keys, life figures are those of `GET /api/v1/assets/{id}/life`
+//! (`jobs::asset_life`), the last run's stress and sensor series are the
+//! stored columns, decimated for the charts, and its rainflow histogram is
+//! the one of `GET /api/v1/runs/{id}/rainflow/{hot_spot}`.
+
+use std::cmp::Ordering;
+
+use hydrotwin_core::units::Unit;
+
+use super::calendar::timestamp_of_unix_ms;
+use super::data_source::{DashboardData, DataSourceError};
+use super::view_model::{
+    AssetView, DamageHistory, DamagePoint, DecimatedSeries, DriveModeRow, FleetRow, FleetView, HotSpotLife,
+    HotSpotRunRow, LastRunView, RangeBin, RangeHistogram, RunLink, RunStatus, RunView, SensorComparison, SensorFitRow,
+    Tenant,
+};
+use crate::api::{cycles_of, range_histogram, today};
+use crate::jobs::{self, RunSummary};
+use crate::store::{self, Asset, Run, Store};
+
+/// Points per chart series: longer series are cut into this many buckets.
+pub const CHART_POINTS: usize = 400;
+
+/// Range bins of the rainflow histogram (the API's default).
+pub const RAINFLOW_BINS: usize = 20;
+
+/// The dashboard over a store.
+#[derive(Clone, Debug)]
+pub struct StoreDashboardData {
+    store: Store,
+}
+
+impl StoreDashboardData {
+    pub fn new(store: Store) -> Self {
+        StoreDashboardData { store }
+    }
+}
+
+fn failed(e: impl std::fmt::Display) -> DataSourceError {
+    DataSourceError(e.to_string())
+}
+
+fn status(s: store::RunStatus) -> RunStatus {
+    match s {
+        store::RunStatus::Queued => RunStatus::Queued,
+        store::RunStatus::Running => RunStatus::Running,
+        store::RunStatus::Done => RunStatus::Done,
+        store::RunStatus::Failed => RunStatus::Failed,
+    }
+}
+
+fn link(run: &Run) -> RunLink {
+    RunLink {
+        run_id: run.id.clone(),
+        status: status(run.status),
+        submitted_at: timestamp_of_unix_ms(run.created_ms),
+    }
+}
+
+fn summary_of(run: &Run) -> Option<RunSummary> {
+    run.summary.as_deref().and_then(|s| serde_json::from_str(s).ok())
+}
+
+/// Remaining hours for ordering: no damage rate is an unlimited life.
+fn hours_key(h: Option<f64>) -> f64 {
+    h.unwrap_or(f64::INFINITY)
+}
+
+/// The hot spot with the least remaining life; among equal lives the most damaged.
+pub fn worst_hot_spot(lives: &[jobs::HotSpotLife]) -> Option<&jobs::HotSpotLife> {
+    lives.iter().min_by(|a, b| {
+        hours_key(a.remaining_hours)
+            .partial_cmp(&hours_key(b.remaining_hours))
+            .unwrap_or(Ordering::Equal)
+            .then(b.damage.partial_cmp(&a.damage).unwrap_or(Ordering::Equal))
+    })
+}
+
+/// A series for a chart: as is up to `points` samples, otherwise `points`
+/// buckets of consecutive samples with their mean time, mean value, minimum
+/// and maximum, so peaks survive.
+pub fn decimated(name: &str, unit: &str, time_s: &[f64], values: &[f64], points: usize) -> DecimatedSeries {
+    let n = time_s.len().min(values.len());
+    let (time_s, values) = (&time_s[..n], &values[..n]);
+    let mut out = DecimatedSeries {
+        name: name.to_string(),
+        unit: unit.to_string(),
+        time_s: Vec::new(),
+        value: Vec::new(),
+        min: Vec::new(),
+        max: Vec::new(),
+    };
+    if n <= points.max(1) {
+        out.time_s = time_s.to_vec();
+        out.value = values.to_vec();
+        return out;
+    }
+    let per = n.div_ceil(points.max(1));
+    for (t, v) in time_s.chunks(per).zip(values.chunks(per)) {
+        let count = v.len() as f64;
+        out.time_s.push(t.iter().sum::<f64>() / count);
+        out.value.push(v.iter().sum::<f64>() / count);
+        out.min.push(v.iter().copied().fold(f64::INFINITY, f64::min));
+        out.max.push(v.iter().copied().fold(f64::NEG_INFINITY, f64::max));
+    }
+    out
+}
+
+/// `pressure`, `stroke` (a length), or the dimension's name, of a channel unit.
+fn quantity_kind(unit: &str) -> String {
+    match Unit::parse(unit).map(Unit::dimension) {
+        Some(hydrotwin_core::units::Dimension::Length) => "stroke".into(),
+        Some(d) => format!("{d:?}").to_lowercase(),
+        None => "value".into(),
+    }
+}
+
+impl StoreDashboardData {
+    async fn life(&self, asset: &Asset) -> Result<Vec<jobs::HotSpotLife>, DataSourceError> {
+        jobs::asset_life(&self.store, asset, today()).await.map_err(failed)
+    }
+
+    async fn fleet_row(&self, tenant: &Tenant, asset: &Asset) -> Result<FleetRow, DataSourceError> {
+        let lives = self.life(asset).await?;
+        let worst = worst_hot_spot(&lives);
+        let runs = self.store.runs_of_asset(&tenant.id, &asset.id).await.map_err(failed)?;
+        Ok(FleetRow {
+            asset_id: asset.id.clone(),
+            serial: asset.fields.serial.clone(),
+            machine: asset.fields.machine.clone(),
+            worst_hot_spot: worst.map(|w| w.hot_spot.clone()),
+            damage: worst.map(|w| w.damage),
+            allowed_damage: asset.fields.allowed_damage,
+            remaining_hours: worst.and_then(|w| w.remaining_hours),
+            end_of_life: worst.and_then(|w| w.end_of_life.clone()),
+            last_run: runs.first().map(link),
+        })
+    }
+
+    /// The last finished run's charts; `worst` picks the hot spot of the histogram.
+    async fn last_run(&self, run: &Run, worst: Option<&str>) -> Result<LastRunView, DataSourceError> {
+        let summary = summary_of(run).ok_or_else(|| failed(format!("run {} has no summary", run.id)))?;
+        let time = self
+            .store
+            .series(&run.id, "time_s")
+            .await
+            .map_err(failed)?
+            .unwrap_or_default();
+        let mut stress = Vec::new();
+        let mut histogram_spot = None;
+        for h in &summary.hot_spots {
+            let Some(pa) = self
+                .store
+                .series(&run.id, &format!("hs:{}", h.id))
+                .await
+                .map_err(failed)?
+            else {
+                continue;
+            };
+            let mpa: Vec<f64> = pa.iter().map(|s| s * 1e-6).collect();
+            stress.push(decimated(&h.id, "MPa", &time, &mpa, CHART_POINTS));
+            if histogram_spot.is_none() || worst == Some(h.id.as_str()) {
+                histogram_spot = Some((h.id.clone(), mpa));
+            }
+        }
+        let rainflow = match histogram_spot {
+            Some((hot_spot, mpa)) => {
+                let cycles = cycles_of(&mpa).map_err(failed)?;
+                let histogram = range_histogram(&cycles, RAINFLOW_BINS).map_err(failed)?;
+                let edges = histogram.bins.edges();
+                Some(RangeHistogram {
+                    hot_spot,
+                    unit: "MPa".into(),
+                    bins: histogram
+                        .counts
+                        .iter()
+                        .enumerate()
+                        .map(|(i, &cycles)| RangeBin {
+                            lower: edges[i],
+                            upper: edges[i + 1],
+                            cycles,
+                        })
+                        .collect(),
+                })
+            }
+            None => None,
+        };
+        let mut comparisons = Vec::new();
+        for fit in &summary.sensors {
+            let Some(series) = self.store.sensor_series(&run.id, &fit.sensor).await.map_err(failed)? else {
+                continue;
+            };
+            let measured = decimated("measured", &fit.unit, &series.time_s, &series.measured, CHART_POINTS);
+            let model = decimated("model", &fit.unit, &series.time_s, &series.model, CHART_POINTS);
+            comparisons.push(SensorComparison {
+                sensor: fit.sensor.clone(),
+                quantity: quantity_kind(&fit.unit),
+                unit: fit.unit.clone(),
+                time_s: measured.time_s,
+                measured: measured.value,
+                model: model.value,
+            });
+        }
+        Ok(LastRunView {
+            run: link(run),
+            stress,
+            rainflow,
+            comparisons,
+        })
+    }
+}
+
+impl DashboardData for StoreDashboardData {
+    async fn authenticate(&self, api_key: &str) -> Result<Option<Tenant>, DataSourceError> {
+        Ok(self
+            .store
+            .tenant_for_key(api_key)
+            .await
+            .map_err(failed)?
+            .map(|t| Tenant { id: t.id, name: t.name }))
+    }
+
+    async fn fleet(&self, tenant: &Tenant) -> Result<FleetView, DataSourceError> {
+        let mut assets = Vec::new();
+        for asset in self.store.assets(&tenant.id).await.map_err(failed)? {
+            assets.push(self.fleet_row(tenant, &asset).await?);
+        }
+        Ok(FleetView {
+            tenant: tenant.clone(),
+            assets,
+        })
+    }
+
+    async fn asset(&self, tenant: &Tenant, asset_id: &str) -> Result<Option<AssetView>, DataSourceError> {
+        let Some(asset) = self.store.asset(&tenant.id, asset_id).await.map_err(failed)? else {
+            return Ok(None);
+        };
+        let lives = self.life(&asset).await?;
+        let rows = self.store.fatigue_rows(&asset.id).await.map_err(failed)?;
+        let prior = asset.fields.prior_damage;
+        let hot_spots = lives
+            .iter()
+            .map(|l| HotSpotLife {
+                name: l.hot_spot.clone(),
+                curve: l.curve.clone(),
+                damage: l.damage,
+                residue_damage: rows
+                    .iter()
+                    .find(|r| r.hot_spot == l.hot_spot)
+                    .map_or(0.0, |r| (r.damage - r.state.closed.damage).max(0.0)),
+                remaining_hours: l.remaining_hours,
+                end_of_life: l.end_of_life.clone(),
+            })
+            .collect();
+        let mut damage_history: Vec<DamageHistory> = Vec::new();
+        for p in self.store.damage_history(&asset.id).await.map_err(failed)? {
+            let point = DamagePoint {
+                time_unix_s: p.start_s + p.operating_hours * 3600.0,
+                damage: prior + p.damage,
+            };
+            match damage_history.iter_mut().find(|h| h.hot_spot == p.hot_spot) {
+                Some(h) => h.points.push(point),
+                None => damage_history.push(DamageHistory {
+                    hot_spot: p.hot_spot.clone(),
+                    points: vec![point],
+                }),
+            }
+        }
+        let runs = self.store.runs_of_asset(&tenant.id, &asset.id).await.map_err(failed)?;
+        let last_run = match runs.iter().find(|r| r.status == store::RunStatus::Done) {
+            Some(run) => {
+                let worst = worst_hot_spot(&lives).map(|w| w.hot_spot.as_str());
+                Some(self.last_run(run, worst).await?)
+            }
+            None => None,
+        };
+        Ok(Some(AssetView {
+            tenant: tenant.clone(),
+            asset_id: asset.id.clone(),
+            serial: asset.fields.serial.clone(),
+            machine: asset.fields.machine.clone(),
+            commissioned: asset.fields.commissioned.clone(),
+            usage_hours_per_day: asset.fields.hours_per_day,
+            prior_damage: prior,
+            allowed_damage: asset.fields.allowed_damage,
+            hot_spots,
+            damage_history,
+            last_run,
+        }))
+    }
+
+    async fn run(&self, tenant: &Tenant, run_id: &str) -> Result<Option<RunView>, DataSourceError> {
+        let Some(run) = self.store.run(&tenant.id, run_id).await.map_err(failed)? else {
+            return Ok(None);
+        };
+        let asset = self.store.asset(&tenant.id, &run.asset_id).await.map_err(failed)?;
+        let summary = summary_of(&run).filter(|_| run.status == store::RunStatus::Done);
+        let duty_cycle_s = match &summary {
+            Some(s) => Some(s.simulated_time_s),
+            None => self
+                .store
+                .duty_cycle(&run.duty_cycle_id)
+                .await
+                .map_err(failed)?
+                .map(|d| d.duration_s),
+        };
+        let summary = summary.as_ref();
+        Ok(Some(RunView {
+            tenant: tenant.clone(),
+            run: link(&run),
+            asset_id: run.asset_id.clone(),
+            asset_serial: asset.as_ref().map_or_else(String::new, |a| a.fields.serial.clone()),
+            machine: asset.as_ref().map_or_else(String::new, |a| a.fields.machine.clone()),
+            failure: run.reason.clone(),
+            progress: run.progress,
+            started_at: run.started_ms.map(timestamp_of_unix_ms),
+            finished_at: run.finished_ms.map(timestamp_of_unix_ms),
+            duty_cycle_s,
+            wall_time_s: summary.map(|s| s.wall_time_s),
+            drive_modes: summary
+                .map(|s| {
+                    s.drive_modes
+                        .iter()
+                        .map(|(input, mode)| DriveModeRow {
+                            input: input.clone(),
+                            mode: mode.clone(),
+                        })
+                        .collect()
+                })
+                .unwrap_or_default(),
+            fits: summary
+                .map(|s| {
+                    s.sensors
+                        .iter()
+                        .map(|f| SensorFitRow {
+                            sensor: f.sensor.clone(),
+                            channel: f.channel.clone(),
+                            unit: f.unit.clone(),
+                            rms_error: f.rms_error,
+                            max_error: f.max_error,
+                            samples: f.samples,
+                        })
+                        .collect()
+                })
+                .unwrap_or_default(),
+            hot_spots: summary
+                .map(|s| {
+                    s.hot_spots
+                        .iter()
+                        .map(|h| HotSpotRunRow {
+                            name: h.id.clone(),
+                            max_stress_mpa: h.max_stress_mpa,
+                            min_stress_mpa: h.min_stress_mpa,
+                            damage: h.run_damage,
+                        })
+                        .collect()
+                })
+                .unwrap_or_default(),
+        }))
+    }
+}
