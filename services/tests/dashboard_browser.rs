@@ -450,9 +450,15 @@ impl Drop for DemoServer {
     }
 }
 
-/// The page's way of showing a damage fraction (`0.1234` -> `12.34 %`).
+/// The page's way of showing a damage fraction (`0.1234` -> `12.34 %`;
+/// scientific below 0.005 %, where two decimals would read as zero).
 fn percent(fraction: f64) -> String {
-    format!("{:.2} %", fraction * 100.0)
+    let pct = fraction * 100.0;
+    if pct != 0.0 && pct.abs() < 0.005 {
+        format!("{pct:.2e} %")
+    } else {
+        format!("{pct:.2} %")
+    }
 }
 
 /// The page's way of showing hours: rounded, thin spaces between groups of three digits.
@@ -558,6 +564,7 @@ fn real_demo_service_dashboard_shows_the_api_figures() {
     assert!(series_paths(&asset).len() >= summary["hot_spots"].as_array().expect("spots").len() + 2 * sensors.len());
 
     let run_page = dump_dom(&profile, &format!("{}/runs/{run_id}", server.base));
+    assert!(run_page.contains(&format!(r#"href="/runs/{run_id}/recording.rrd""#)));
     for fit in sensors {
         let unit = fit["unit"].as_str().expect("unit");
         assert!(run_page.contains(fit["channel"].as_str().expect("channel")));

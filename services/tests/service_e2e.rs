@@ -617,6 +617,27 @@ fn serve_demo_prints_its_key_and_finishes_the_demo_runs() {
     assert_eq!(response.status().as_u16(), 200);
     let html = response.into_body().read_to_string().unwrap();
     assert_eq!(html.matches("<tr data-asset=").count(), assets.len(), "{html}");
+    // the dashboard's download of a demo run's recording, with the session cookie
+    let cmm_lift = assets.iter().find(|a| a["machine"] == "cmm-lift").unwrap();
+    let (_, runs) = get(
+        &server,
+        &format!("/api/v1/assets/{}/runs", cmm_lift["id"].as_str().unwrap()),
+        &key,
+    );
+    let run = runs
+        .as_array()
+        .unwrap()
+        .first()
+        .map(|r| r["id"].as_str().unwrap().to_string())
+        .expect("the cmm-lift demo asset has a run");
+    let response = agent()
+        .get(&format!("{}/runs/{run}/recording.rrd", server.base))
+        .header("Cookie", &cookie)
+        .call()
+        .unwrap();
+    assert_eq!(response.status().as_u16(), 200);
+    let bytes = response.into_body().read_to_vec().unwrap();
+    assert!(hydrotwin_service::recording::has_rrd_magic(&bytes));
     let (status, _) = get(&server, "/api/v1/assets", "ht_not_a_key");
     assert_eq!(status, 401);
 }

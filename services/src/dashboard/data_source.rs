@@ -27,6 +27,16 @@ pub trait DashboardData: Send + Sync + 'static {
         asset_id: &str,
     ) -> impl Future<Output = Result<Option<AssetView>, DataSourceError>> + Send;
 
+    /// The Rerun recording (`.rrd`) of one run of the tenant, `None` when the
+    /// tenant has no such run or the run has no recording (none by default).
+    fn recording(
+        &self,
+        _tenant: &Tenant,
+        _run_id: &str,
+    ) -> impl Future<Output = Result<Option<Vec<u8>>, DataSourceError>> + Send {
+        async { Ok(None) }
+    }
+
     /// One run of the tenant, `None` when the tenant has no such run.
     fn run(
         &self,

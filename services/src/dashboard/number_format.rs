@@ -12,10 +12,22 @@ pub fn fixed(value: Option<f64>, decimals: usize) -> String {
     }
 }
 
-/// A damage fraction as a percentage: `0.1234` -> `12.34 %`.
+/// Percentages below this (and not zero) are written in scientific notation.
+const SMALLEST_FIXED_PERCENT: f64 = 0.005;
+
+/// A damage fraction as a percentage: `0.1234` -> `12.34 %`; a nonzero
+/// percentage that two decimals would show as zero in scientific notation
+/// with three significant digits: `2.5e-9` -> `2.50e-7 %`.
 pub fn percent(fraction: Option<f64>) -> String {
     match fraction {
-        Some(f) if f.is_finite() => format!("{:.2} %", f * 100.0),
+        Some(f) if f.is_finite() => {
+            let pct = f * 100.0;
+            if pct != 0.0 && pct.abs() < SMALLEST_FIXED_PERCENT {
+                format!("{pct:.2e} %")
+            } else {
+                format!("{pct:.2} %")
+            }
+        }
         _ => MISSING.to_string(),
     }
 }
@@ -51,8 +63,20 @@ fn group_thousands(value: i64) -> String {
     if value < 0 { format!("-{out}") } else { out }
 }
 
-/// An axis tick label: as many decimals as the tick step needs (1-2-5 steps).
+/// Tick steps below this are labelled in scientific notation.
+const SMALLEST_FIXED_STEP: f64 = 1e-3;
+
+/// An axis tick label: as many decimals as the tick step needs (1-2-5 steps);
+/// for steps below 0.001 scientific notation with the mantissa digits the
+/// step needs (`2.5e-9`), zero as `0`.
 pub fn tick_label(value: f64, step: f64) -> String {
+    if step.is_finite() && step > 0.0 && step < SMALLEST_FIXED_STEP {
+        if value.abs() < 0.5 * step {
+            return "0".to_string();
+        }
+        let decimals = (value.abs().log10().floor() - step.log10().floor()).clamp(1.0, 6.0) as usize;
+        return format!("{value:.decimals$e}");
+    }
     let decimals = if step >= 1.0 || step <= 0.0 || !step.is_finite() {
         0
     } else {
@@ -93,5 +117,24 @@ mod tests {
         assert_eq!(tick_label(2.5, 0.5), "2.5");
         assert_eq!(tick_label(-0.0001, 0.01), "0.00");
         assert_eq!(tick_label(200.0, 50.0), "200");
+    }
+
+    /// Damage of one short duty cycle (1e-11 as a fraction) stays readable:
+    /// percentages under 0.005 % in scientific notation, zero as `0.00 %`;
+    /// tick steps under 0.001 in scientific notation, 1-2-5 ticks distinct.
+    #[test]
+    fn tiny_values_format_in_scientific_notation() {
+        assert_eq!(percent(Some(2.5e-9)), "2.50e-7 %");
+        assert_eq!(percent(Some(-4e-8)), "-4.00e-6 %");
+        assert_eq!(percent(Some(0.0)), "0.00 %");
+        assert_eq!(percent(Some(5e-5)), "0.01 %");
+        assert_eq!(tick_label(0.0, 2e-10), "0");
+        assert_eq!(tick_label(1e-17, 2e-10), "0");
+        assert_eq!(tick_label(4e-10, 2e-10), "4.0e-10");
+        assert_eq!(tick_label(1.05e-9, 5e-11), "1.05e-9");
+        let labels: Vec<String> = (0..6).map(|k| tick_label(1e-9 + k as f64 * 2e-10, 2e-10)).collect();
+        for pair in labels.windows(2) {
+            assert_ne!(pair[0], pair[1], "{labels:?}");
+        }
     }
 }

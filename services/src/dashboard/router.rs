@@ -1,5 +1,6 @@
 //! The dashboard's routes: `/` (fleet), `/assets/{asset_id}`,
-//! `/runs/{run_id}`, `/login` and `/logout`. A page opens with the key in the
+//! `/runs/{run_id}`, `/runs/{run_id}/recording.rrd` (download), `/login`
+//! and `/logout`. A page opens with the key in the
 //! session cookie, or once with `?key=API_KEY`, which stores the cookie and
 //! redirects to the same page without the key in the address.
 
@@ -8,7 +9,8 @@ use std::sync::Arc;
 use axum::Router;
 use axum::extract::{Form, Path, Query, State};
 use axum::http::header::{
-    CACHE_CONTROL, CONTENT_SECURITY_POLICY, CONTENT_TYPE, LOCATION, REFERRER_POLICY, SET_COOKIE, X_CONTENT_TYPE_OPTIONS,
+    CACHE_CONTROL, CONTENT_DISPOSITION, CONTENT_SECURITY_POLICY, CONTENT_TYPE, LOCATION, REFERRER_POLICY, SET_COOKIE,
+    X_CONTENT_TYPE_OPTIONS,
 };
 use axum::http::{HeaderMap, StatusCode};
 use axum::response::{IntoResponse, Response};
@@ -37,6 +39,7 @@ where
         .route("/", get(fleet::<D>))
         .route("/assets/{asset_id}", get(asset::<D>))
         .route("/runs/{run_id}", get(run::<D>))
+        .route("/runs/{run_id}/recording.rrd", get(recording::<D>))
         .route("/login", get(login_form).post(login::<D>))
         .route("/logout", post(logout))
         .with_state(data)
@@ -101,6 +104,41 @@ async fn run<D: DashboardData>(
     match data.run(&tenant, &run_id).await {
         Ok(Some(view)) => html(StatusCode::OK, run_page(&view)),
         Ok(None) => not_found("No such run", &tenant),
+        Err(error) => server_error(&error, &tenant),
+    }
+}
+
+/// The run's Rerun recording as a download (the session's tenant only).
+async fn recording<D: DashboardData>(
+    State(data): State<Arc<D>>,
+    Path(run_id): Path<String>,
+    headers: HeaderMap,
+    Query(query): Query<KeyQuery>,
+) -> Response {
+    let here = format!("/runs/{}/recording.rrd", encode_path_segment(&run_id));
+    let tenant = match authorize(data.as_ref(), &headers, query, here).await {
+        Ok(tenant) => tenant,
+        Err(response) => return response,
+    };
+    match data.recording(&tenant, &run_id).await {
+        Ok(Some(bytes)) => (
+            StatusCode::OK,
+            [
+                (CONTENT_TYPE, "application/octet-stream".to_string()),
+                (
+                    CONTENT_DISPOSITION,
+                    format!(
+                        "attachment; filename=\"run-{}.rrd\"",
+                        run_id.replace(|c: char| !c.is_ascii_alphanumeric() && c != '-', "_")
+                    ),
+                ),
+                (CACHE_CONTROL, "no-store".to_string()),
+                (X_CONTENT_TYPE_OPTIONS, "nosniff".to_string()),
+            ],
+            bytes,
+        )
+            .into_response(),
+        Ok(None) => not_found("No recording", &tenant),
         Err(error) => server_error(&error, &tenant),
     }
 }

@@ -1,6 +1,6 @@
 //! The run page: status and progress, how every input was driven, the
 //! model-vs-measured fit per sensor and the largest stress and damage per
-//! hot spot.
+//! hot spot; a finished run links its Rerun recording.
 
 use super::escape::{encode_path_segment, escape_html};
 use super::number_format::{MISSING, fixed, scientific};
@@ -31,6 +31,12 @@ pub fn run_page(view: &RunView) -> String {
         p = progress,
         pct = progress * 100.0,
     ));
+    if view.run.status == RunStatus::Done {
+        body.push_str(&format!(
+            r#"<p><a class="download" href="/runs/{}/recording.rrd" download>Download the Rerun recording (.rrd)</a></p>"#,
+            encode_path_segment(&view.run.run_id)
+        ));
+    }
     if let Some(reason) = &view.failure {
         body.push_str(&format!(
             r#"<p class="notice error"><strong>Failed:</strong> {}</p>"#,

@@ -2,10 +2,12 @@
 //! store's hashed keys, life figures are those of `GET /api/v1/assets/{id}/life`
 //! (`jobs::asset_life`), the last run's stress and sensor series are the
 //! stored columns, decimated for the charts, and its rainflow histogram is
-//! the one of `GET /api/v1/runs/{id}/rainflow/{hot_spot}`.
+//! the one of `GET /api/v1/runs/{id}/rainflow/{hot_spot}`. The damage history
+//! of a hot spot starts at the commissioning date with the prior damage.
 
 use std::cmp::Ordering;
 
+use hydrotwin_core::fatigue::CivilDate;
 use hydrotwin_core::units::Unit;
 
 use super::calendar::timestamp_of_unix_ms;
@@ -267,6 +269,17 @@ impl DashboardData for StoreDashboardData {
                 }),
             }
         }
+        if let Some(commissioned) = CivilDate::parse(&asset.fields.commissioned) {
+            let start = DamagePoint {
+                time_unix_s: commissioned.days_since_epoch() as f64 * 86_400.0,
+                damage: prior,
+            };
+            for h in &mut damage_history {
+                if h.points.first().is_some_and(|p| p.time_unix_s > start.time_unix_s) {
+                    h.points.insert(0, start);
+                }
+            }
+        }
         let runs = self.store.runs_of_asset(&tenant.id, &asset.id).await.map_err(failed)?;
         let last_run = match runs.iter().find(|r| r.status == store::RunStatus::Done) {
             Some(run) => {
@@ -288,6 +301,13 @@ impl DashboardData for StoreDashboardData {
             damage_history,
             last_run,
         }))
+    }
+
+    async fn recording(&self, tenant: &Tenant, run_id: &str) -> Result<Option<Vec<u8>>, DataSourceError> {
+        if self.store.run(&tenant.id, run_id).await.map_err(failed)?.is_none() {
+            return Ok(None);
+        }
+        self.store.recording(run_id).await.map_err(failed)
     }
 
     async fn run(&self, tenant: &Tenant, run_id: &str) -> Result<Option<RunView>, DataSourceError> {

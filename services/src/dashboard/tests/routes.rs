@@ -144,3 +144,15 @@ async fn logout_clears_the_cookie() {
             .contains("Max-Age=0")
     );
 }
+
+/// The recording download needs a session like every page; a data source
+/// without recordings answers it with the dashboard's 404 page.
+#[tokio::test]
+async fn recording_download_needs_a_session_and_a_recording() {
+    let response = get("/runs/r1/recording.rrd", None).await;
+    assert_eq!(response.status(), StatusCode::SEE_OTHER);
+    assert_eq!(location(&response), "/login");
+    let response = get("/runs/r1/recording.rrd", Some(KEY)).await;
+    assert_eq!(response.status(), StatusCode::NOT_FOUND);
+    assert!(body(response).await.contains("No recording"));
+}

@@ -32,12 +32,13 @@ fn rms_difference(model: &[f64], measured: &[f64]) -> f64 {
 }
 
 /// Fleet row = worst hot spot of the API's life figures; asset page = every
-/// hot spot's life, one damage point per hot spot at the end of the duty
-/// cycle, the last run's stress extremes equal to the run summary's, a
-/// rainflow histogram holding every counted cycle, and model-vs-measured
-/// series whose RMS difference is the stored fit (relative 1e-12: the same
-/// terms summed in the same order); run page = the summary; the recording
-/// decodes with the hot spots' entities; another tenant gets nothing.
+/// hot spot's life, a damage history per hot spot from the prior damage at
+/// commissioning to the damage at the end of the duty cycle, the last run's
+/// stress extremes equal to the run summary's, a rainflow histogram holding
+/// every counted cycle, and model-vs-measured series whose RMS difference is
+/// the stored fit (relative 1e-12: the same terms summed in the same order);
+/// run page = the summary; the recording decodes with the hot spots'
+/// entities and downloads through the dashboard; another tenant gets nothing.
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn store_data_shows_the_stored_cmm_lift_run_to_its_tenant_only() {
     let dir = TempDir(std::env::temp_dir().join(format!("hydrotwin-dashboard-{}", new_id())));
@@ -106,10 +107,15 @@ async fn store_data_shows_the_stored_cmm_lift_run_to_its_tenant_only() {
     }
     assert_eq!(view.damage_history.len(), lives.len());
     for history in &view.damage_history {
-        assert_eq!(history.points.len(), 1);
+        // 2025-01-15T00:00:00Z is 1736899200 s (20103 days after 1970-01-01)
+        assert_eq!(history.points.len(), 2);
+        assert_eq!(
+            (history.points[0].time_unix_s, history.points[0].damage),
+            (1_736_899_200.0, 0.01)
+        );
         let life = lives.iter().find(|l| l.hot_spot == history.hot_spot).unwrap();
-        assert_eq!(history.points[0].damage, life.damage);
-        assert!((history.points[0].time_unix_s - (start_s + summary.simulated_time_s)).abs() < 0.011);
+        assert_eq!(history.points[1].damage, life.damage);
+        assert!((history.points[1].time_unix_s - (start_s + summary.simulated_time_s)).abs() < 0.011);
     }
     let last_run = view.last_run.unwrap();
     assert_eq!(last_run.stress.len(), summary.hot_spots.len());
@@ -161,7 +167,12 @@ async fn store_data_shows_the_stored_cmm_lift_run_to_its_tenant_only() {
         assert_eq!(entity.times_s.len(), summary.samples, "{}", h.id);
     }
 
+    assert_eq!(
+        data.recording(&me, &run).await.unwrap(),
+        store.recording(&run).await.unwrap()
+    );
     let them = data.authenticate(&other_key).await.unwrap().unwrap();
+    assert_eq!(data.recording(&them, &run).await.unwrap(), None);
     assert!(data.fleet(&them).await.unwrap().assets.is_empty());
     assert_eq!(data.asset(&them, &asset.id).await.unwrap(), None);
     assert_eq!(data.run(&them, &run).await.unwrap(), None);
