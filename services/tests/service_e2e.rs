@@ -469,7 +469,8 @@ fn get_bytes(url: &str, key: &str) -> (u16, String, Vec<u8>) {
 /// (`recording::read_summary`) with the structure and every hot spot's stress
 /// at every output time; its sensor series reproduce the run's fit (RMS
 /// difference relative 1e-12, same sample count) and decimate to the raw
-/// extremes; another tenant gets 404 JSON; the OpenAPI document lists both.
+/// extremes; another tenant gets 404 JSON from the API and 404 pages from
+/// the dashboard, whose download is the same bytes; the OpenAPI document lists both.
 #[test]
 fn recording_downloads_and_sensor_series_match_the_fit() {
     let dir = TempDir::new("recording");
@@ -507,6 +508,29 @@ fn recording_downloads_and_sensor_series_match_the_fit() {
     }
     let (status, body) = get(&server, &format!("/api/v1/runs/{run}/recording.rrd"), &other);
     assert_eq!((status, body["error"].as_str()), (404, Some("not_found")), "{body}");
+    // the dashboard: the owner's session downloads the same bytes, another tenant's session sees 404 pages
+    let page = |path: &str, key: &str| {
+        let response = agent()
+            .get(&format!("{}{path}", server.base))
+            .header("Cookie", &format!("hydrotwin_key={key}"))
+            .call()
+            .unwrap();
+        let status = response.status().as_u16();
+        (status, response.into_body().read_to_vec().unwrap())
+    };
+    assert_eq!(page(&format!("/runs/{run}/recording.rrd"), &key), (200, bytes.clone()));
+    for path in [
+        format!("/assets/{asset}"),
+        format!("/runs/{run}"),
+        format!("/runs/{run}/recording.rrd"),
+    ] {
+        let (status, html) = page(&path, &other);
+        assert_eq!(status, 404, "{path}");
+        assert!(String::from_utf8_lossy(&html).contains("another tenant"), "{path}");
+    }
+    let (status, fleet) = page("/", &other);
+    assert_eq!(status, 200);
+    assert!(!String::from_utf8_lossy(&fleet).contains(&asset));
 
     let fits = summary["sensors"].as_array().unwrap();
     assert!(!fits.is_empty());
