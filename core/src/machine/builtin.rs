@@ -48,6 +48,11 @@ pub const BUILTINS: &[Builtin] = &[
         summary: "seed 001 hooklift: flexible middle frame, two cylinders on opposite sides, load holding valve, regenerative fast loading switched by limit switches",
         text: include_str!("../../machines/hooklift.toml"),
     },
+    Builtin {
+        name: "hooklift-reduced",
+        summary: "hooklift with the middle frame as a Craig-Bampton reduced flexible body (seed 001 ch. 2.2) on its joints, cylinder pins and hook arm",
+        text: include_str!("../../machines/hooklift-reduced.toml"),
+    },
 ];
 
 /// The built-in machine of that name.

@@ -18,8 +18,13 @@ use crate::stress::{HotSpot, SectionStressPoint};
 pub struct HotSpotSpec {
     /// Unique id, e.g. `lug-weld`; the stress series is `stress_hs_<id>_mpa`.
     pub id: String,
-    /// The beam or offset beam it sits on (its section must be given by geometry).
+    /// The beam or offset beam it sits on (its section must be given by
+    /// geometry); with `body`, a beam of that reduced body's substructure.
     pub element: String,
+    /// A reduced body (`reduced_bodies[].id`) whose substructure beam
+    /// `element` names; absent: `element` is a structural element.
+    #[serde(default)]
+    pub body: Option<String>,
     /// Position along the element, 0 at its first node, 1 at its second
     /// (default 0.5; leave out when `at_node` is given).
     #[serde(default)]
@@ -66,43 +71,10 @@ pub(super) fn hot_spots(d: &MachineDescription, model: &Model, faults: &mut Faul
             );
         }
         faults.positive(&location, "scf", h.scf);
-        let Some(spec) = d.structure.elements.iter().find(|e| e.id() == h.element) else {
-            faults.push(
-                &location,
-                format!("element refers to \"{}\", which is not a structural element", h.element),
-            );
+        let Some(on) = element_on(d, h, &location, faults) else {
             continue;
         };
-        let node_position = |id: &str| {
-            d.structure
-                .nodes
-                .iter()
-                .find(|n| n.id == id)
-                .map(|n| nalgebra::Vector3::from(n.position_m))
-        };
-        let (nodes, section, length) = match spec {
-            StructuralElementSpec::Beam { nodes, section, .. } => {
-                let l = match (node_position(&nodes[0]), node_position(&nodes[1])) {
-                    (Some(a), Some(b)) => (b - a).norm(),
-                    _ => f64::NAN,
-                };
-                (nodes, section, l)
-            }
-            StructuralElementSpec::OffsetBeam {
-                nodes, section, ends_m, ..
-            } => (
-                nodes,
-                section,
-                (nalgebra::Vector3::from(ends_m[1]) - nalgebra::Vector3::from(ends_m[0])).norm(),
-            ),
-            _ => {
-                faults.push(
-                    &location,
-                    format!("element \"{}\" is not a beam or offset beam", h.element),
-                );
-                continue;
-            }
-        };
+        let (nodes, section, length) = (&on.nodes, on.section.as_str(), on.length);
         let position = match (&h.position, &h.at_node) {
             (Some(_), Some(_)) => {
                 faults.push(&location, "give position or at_node, not both");
@@ -163,7 +135,7 @@ pub(super) fn hot_spots(d: &MachineDescription, model: &Model, faults: &mut Faul
                 None
             }
         };
-        let index = model.element_index(&h.element);
+        let index = model.element_index(h.body.as_deref().unwrap_or(&h.element));
         if faults.as_slice().len() > before {
             continue;
         }
@@ -174,6 +146,7 @@ pub(super) fn hot_spots(d: &MachineDescription, model: &Model, faults: &mut Faul
             id: h.id.clone(),
             element: h.element.clone(),
             element_index,
+            output_offset: on.output_offset,
             length,
             position,
             section: shaped,
@@ -184,6 +157,92 @@ pub(super) fn hot_spots(d: &MachineDescription, model: &Model, faults: &mut Faul
         });
     }
     out
+}
+
+/// The beam a hot spot sits on, as the description gives it.
+struct BeamOn {
+    nodes: [String; 2],
+    section: String,
+    /// Length of its flexible part, m.
+    length: f64,
+    /// Index of its first stress resultant among the model element's outputs.
+    output_offset: usize,
+}
+
+/// Finds the beam, offset beam or reduced-body beam of hot spot `h`.
+fn element_on(d: &MachineDescription, h: &HotSpotSpec, location: &str, faults: &mut Faults) -> Option<BeamOn> {
+    let structure_node = |id: &str| {
+        d.structure
+            .nodes
+            .iter()
+            .find(|n| n.id == id)
+            .map(|n| nalgebra::Vector3::from(n.position_m))
+    };
+    let distance = |a: Option<nalgebra::Vector3<f64>>, b: Option<nalgebra::Vector3<f64>>| match (a, b) {
+        (Some(a), Some(b)) => (b - a).norm(),
+        _ => f64::NAN,
+    };
+    if let Some(body) = &h.body {
+        let Some(r) = d.reduced_bodies.iter().find(|r| &r.id == body) else {
+            faults.push(
+                location,
+                format!("body refers to \"{body}\", which is not a reduced body"),
+            );
+            return None;
+        };
+        let Some(k) = r.beams.iter().position(|b| b.id == h.element) else {
+            faults.push(
+                location,
+                format!("element \"{}\" is not a beam of reduced body \"{body}\"", h.element),
+            );
+            return None;
+        };
+        let beam = &r.beams[k];
+        let node = |id: &str| {
+            structure_node(id).or_else(|| {
+                r.nodes
+                    .iter()
+                    .find(|n| n.id == id)
+                    .map(|n| nalgebra::Vector3::from(n.position_m))
+            })
+        };
+        return Some(BeamOn {
+            nodes: beam.nodes.clone(),
+            section: beam.section.clone(),
+            length: distance(node(&beam.nodes[0]), node(&beam.nodes[1])),
+            output_offset: 6 * k,
+        });
+    }
+    let Some(spec) = d.structure.elements.iter().find(|e| e.id() == h.element) else {
+        faults.push(
+            location,
+            format!("element refers to \"{}\", which is not a structural element", h.element),
+        );
+        return None;
+    };
+    match spec {
+        StructuralElementSpec::Beam { nodes, section, .. } => Some(BeamOn {
+            nodes: nodes.clone(),
+            section: section.clone(),
+            length: distance(structure_node(&nodes[0]), structure_node(&nodes[1])),
+            output_offset: 0,
+        }),
+        StructuralElementSpec::OffsetBeam {
+            nodes, section, ends_m, ..
+        } => Some(BeamOn {
+            nodes: nodes.clone(),
+            section: section.clone(),
+            length: (nalgebra::Vector3::from(ends_m[1]) - nalgebra::Vector3::from(ends_m[0])).norm(),
+            output_offset: 0,
+        }),
+        _ => {
+            faults.push(
+                location,
+                format!("element \"{}\" is not a beam or offset beam", h.element),
+            );
+            None
+        }
+    }
 }
 
 /// The shaped section of that id (None when it is given by constants or invalid).

@@ -13,7 +13,8 @@ pub struct SectionStressPoint {
     pub x3: f64,
 }
 
-/// A hot spot on a two-node beam element.
+/// A hot spot on a two-node beam element (a structural beam or a beam of a
+/// reduced body's substructure).
 ///
 /// The beam's resultants `(N, Q2, Q3, T, M2, M3)` are those of its midpoint;
 /// with no load along the element, equilibrium of a beam piece
@@ -37,6 +38,10 @@ pub struct HotSpot {
     pub element: String,
     /// Model element index.
     pub element_index: usize,
+    /// Index of the first of the six resultants `(N, Q2, Q3, T, M2, M3)`
+    /// among the element's outputs (0 for a beam; `6 k` for beam `k` of a
+    /// reduced body's substructure).
+    pub output_offset: usize,
     /// Length of the flexible part of the beam, m.
     pub length: f64,
     /// Position along the element, 0 at node 1, 1 at node 2.

@@ -14,7 +14,7 @@ pub fn hot_spot_stresses(machine: &Machine, state: &State) -> Vec<f64> {
                 .element_outputs(h.element_index, state.t, &state.u, &state.v, &state.a);
             let mut r = [0.0; 6];
             for (k, x) in r.iter_mut().enumerate() {
-                *x = out.get(k).copied().unwrap_or(0.0);
+                *x = out.get(h.output_offset + k).copied().unwrap_or(0.0);
             }
             h.stress(&r)
         })
