@@ -437,3 +437,151 @@ fn killed_service_resumes_its_runs_exactly_once() {
     assert_eq!(history.len(), hot_spots, "one damage point per hot spot: {life}");
     assert!(history.iter().all(|p| p["run_id"] == run.as_str()));
 }
+
+/// A recorded duty cycle of a built-in machine (tests/data).
+struct Replay {
+    machine: &'static str,
+    duty_cycle: &'static str,
+}
+
+/// The machines replayed through the service, one row each.
+const REPLAYS: &[Replay] = &[Replay {
+    machine: "hooklift",
+    duty_cycle: "hooklift-duty-1.csv",
+}];
+
+/// Every row of [`REPLAYS`] through the real server: the stored hot-spot
+/// series equal `twin::run` computed here bit for bit; the run's sensor
+/// fits equal the core's, and since the file was made by the same model,
+/// its sensor channels lie within 1e-3 of their range of it (the solver's
+/// rtol: the file's epoch times put the input breakpoints a few 1e-7 s
+/// off the profile's the file was made from, which moves the steps); the rainflow cycle count of each hot spot equals a
+/// `RainflowCounter` over the core series (residue as half cycles), the
+/// asset's damage and cycles equal one `FatigueAccumulator`, and its
+/// damage rate and remaining hours equal `core::fatigue::remaining_life`
+/// over the duty cycle's operating hours, exactly.
+#[test]
+fn recorded_machine_duty_cycles_replayed_match_core() {
+    use hydrotwin_core::fatigue::{Cycle, RainflowCounter, UsageLog, UsagePeriod, remaining_life};
+    use hydrotwin_service::jobs::LIFE_WINDOW_HOURS;
+
+    let dir = TempDir::new("machines");
+    let db = dir.database();
+    let key = create_key(&db, "acme");
+    let server = Server::start(&db, &["--max-body-bytes", "1000000"]);
+    for replay in REPLAYS {
+        let (m, file) = (replay.machine, data(replay.duty_cycle));
+        let asset = create_asset(&server, &key, m);
+        let (status, accepted) = post_csv(
+            &server,
+            &format!("/api/v1/assets/{asset}/duty-cycles"),
+            &key,
+            &file,
+            None,
+        );
+        assert_eq!(status, 202, "{m}: {accepted}");
+        let run = accepted["run_id"].as_str().unwrap().to_string();
+        let view = wait_done(&server, &key, &run);
+        let core = core_run(m, &file);
+        assert!(!core.hot_spots.is_empty(), "{m} has hot spots");
+        let duty = {
+            let table = read_table(std::fs::File::open(&file).unwrap(), "recorded").unwrap();
+            DutyCycleFile::from_table(table).unwrap().duty
+        };
+
+        let summary = &view["summary"];
+        assert!(
+            summary["drive_modes"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .all(|d| d[1] == "valve"),
+            "{m}: {summary}"
+        );
+        assert!(!core.sensors.is_empty(), "{m}: the file carries sensor channels");
+        for fit in &core.sensors {
+            let got = summary["sensors"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .find(|s| s["sensor"] == fit.sensor.as_str())
+                .unwrap_or_else(|| panic!("{m}: sensor {} missing", fit.sensor));
+            assert_eq!(got["rms_error"].as_f64().unwrap(), fit.rms_error, "{m} {}", fit.sensor);
+            assert_eq!(got["max_error"].as_f64().unwrap(), fit.max_error, "{m} {}", fit.sensor);
+            let measured = &duty.channel(&fit.channel).unwrap().values;
+            let range = measured.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+                - measured.iter().copied().fold(f64::INFINITY, f64::min);
+            assert!(
+                fit.max_error <= 1e-3 * range && fit.samples == measured.len(),
+                "{m} {}: {} {} (channel range {range}) over {} samples",
+                fit.sensor,
+                fit.max_error,
+                fit.unit,
+                fit.samples
+            );
+        }
+
+        let (_, life) = get(&server, &format!("/api/v1/assets/{asset}/life"), &key);
+        let (t0, t1) = (duty.time_s[0], *duty.time_s.last().unwrap());
+        for h in &core.hot_spots {
+            let (status, series) = get(&server, &format!("/api/v1/runs/{run}/series/{}", h.name), &key);
+            assert_eq!(status, 200, "{m}: {series}");
+            let stored = floats(&series["stress_pa"]);
+            assert_eq!(stored.len(), h.stress_pa.len(), "{m} {}", h.name);
+            assert!(
+                stored.iter().zip(&h.stress_pa).all(|(a, b)| a.to_bits() == b.to_bits()),
+                "{m} {}",
+                h.name
+            );
+            assert_eq!(floats(&series["time_s"]), core.time_s, "{m} {}", h.name);
+
+            let mpa: Vec<f64> = h.stress_pa.iter().map(|s| s * 1e-6).collect();
+            let mut count = 0.0;
+            let mut counter = RainflowCounter::new(HYSTERESIS_MPA).unwrap();
+            counter.feed(&mpa, &mut |c: &Cycle| count += c.count).unwrap();
+            counter.residue_cycles(&mut |c: &Cycle| count += c.count);
+            let (status, rf) = get(&server, &format!("/api/v1/runs/{run}/rainflow/{}", h.name), &key);
+            assert_eq!(status, 200, "{m}: {rf}");
+            assert_eq!(rf["cycles"].as_f64().unwrap(), count, "{m} {}", h.name);
+            assert!(count >= 1.0, "{m} {}: {count} cycles", h.name);
+
+            let model = DamageModel::plain(catalogue::curve(&h.curve).unwrap());
+            let mut acc = FatigueAccumulator::new(model, HYSTERESIS_MPA).unwrap();
+            acc.feed(&mpa).unwrap();
+            let report = acc.report().unwrap();
+            let got = life["hot_spots"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .find(|x| x["hot_spot"] == h.name.as_str())
+                .unwrap_or_else(|| panic!("{m}: no life of {}", h.name));
+            assert_eq!(got["damage"].as_f64().unwrap(), report.damage(), "{m} {}", h.name);
+            assert_eq!(got["cycles"].as_f64().unwrap(), report.cycles(), "{m} {}", h.name);
+            let mut log = UsageLog::default();
+            log.push(UsagePeriod {
+                operating_hours: (t1 - t0) / 3600.0,
+                damage: report.damage(),
+            })
+            .unwrap();
+            let rate = log.damage_rate(LIFE_WINDOW_HOURS).unwrap().unwrap_or(0.0);
+            let expected = remaining_life(
+                report.damage(),
+                got["allowed_damage"].as_f64().unwrap(),
+                rate,
+                10.0,
+                hydrotwin_core::fatigue::CivilDate::new(2026, 1, 12).unwrap(),
+            )
+            .unwrap();
+            assert_eq!(
+                got["damage_rate_per_hour"].as_f64().unwrap(),
+                expected.damage_rate_per_hour
+            );
+            assert_eq!(
+                got["remaining_hours"].as_f64(),
+                expected.remaining_hours,
+                "{m} {}",
+                h.name
+            );
+        }
+    }
+}
