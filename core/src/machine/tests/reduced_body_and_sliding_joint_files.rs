@@ -125,3 +125,50 @@ fn reduced_body_faults_name_the_body_and_the_node() {
     let err = Machine::from_text(&text, Format::Toml).unwrap_err().to_string();
     assert!(err.contains("reduced_bodies[0] (arm)") && err.contains("m40"), "{err}");
 }
+
+/// A hot spot at the root weld of beam `b0`: without `body` on the beam
+/// file, with `body = "arm"` on the reduced file. Both give the bending
+/// stress of the cantilever root, `sigma = P L x3 / I2` (x3 = 50 mm,
+/// `I2 = (60 x 100^3 - 50 x 90^3) / 12 mm^4`), within 1e-5, and agree with
+/// each other within 1e-5 (measured 4e-6: the reduced body's interface-load
+/// statics are exact, seed 001 eq. 2.10, but linear, while the beams are
+/// geometrically exact; docs/reduced-body.md reports resultants to 1e-5).
+#[test]
+fn hot_spot_on_a_reduced_body_beam_gives_the_root_bending_stress() {
+    let hot_spot = |body: &str| {
+        format!(
+            "[[hot_spots]]\nid = \"root-weld\"\n{body}element = \"b0\"\nat_node = \"root\"\npoint = \"top-left\"\ncurve = \"en1993:71\"\n"
+        )
+    };
+    let i2 = (0.06 * 0.1f64.powi(3) - 0.05 * 0.09f64.powi(3)) / 12.0;
+    let expected = P * 2.0 * 0.05 / i2;
+    let mut stresses = Vec::new();
+    for text in [
+        full_file() + &hot_spot(""),
+        reduced_file() + &hot_spot("body = \"arm\"\n"),
+    ] {
+        let (_, m, state) = tip_and_quantities(&text);
+        let s = crate::twin::hot_spot_stresses(&m, &state)[0];
+        assert!((s.abs() / expected - 1.0).abs() < 1e-5, "{s} Pa vs {expected} Pa");
+        stresses.push(s);
+    }
+    assert!((stresses[1] / stresses[0] - 1.0).abs() < 1e-5, "{stresses:?}");
+}
+
+/// A hot spot naming a body that is not a reduced body, or a beam the body
+/// does not have, is a fault naming the hot spot and what it refers to.
+#[test]
+fn hot_spot_faults_name_the_body_and_the_beam() {
+    let text = reduced_file()
+        + "[[hot_spots]]\nid = \"a\"\nbody = \"nope\"\nelement = \"b0\"\ncurve = \"en1993:71\"\npoint = \"top-left\"\n\
+           [[hot_spots]]\nid = \"b\"\nbody = \"arm\"\nelement = \"b99\"\ncurve = \"en1993:71\"\npoint = \"top-left\"\n";
+    let err = Machine::from_text(&text, Format::Toml).unwrap_err().to_string();
+    assert!(
+        err.contains("hot_spots[0] (a)") && err.contains("\"nope\", which is not a reduced body"),
+        "{err}"
+    );
+    assert!(
+        err.contains("hot_spots[1] (b)") && err.contains("\"b99\" is not a beam of reduced body \"arm\""),
+        "{err}"
+    );
+}
