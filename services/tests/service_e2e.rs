@@ -476,20 +476,29 @@ fn recorded_machine_duty_cycles_replayed_match_core() {
     let db = dir.database();
     let key = create_key(&db, "acme");
     let server = Server::start(&db, &["--max-body-bytes", "1000000"]);
-    for replay in REPLAYS {
+    // every duty cycle is uploaded first; the core runs are computed here while the server works
+    let uploads: Vec<(String, String)> = REPLAYS
+        .iter()
+        .map(|replay| {
+            let asset = create_asset(&server, &key, replay.machine);
+            let (status, accepted) = post_csv(
+                &server,
+                &format!("/api/v1/assets/{asset}/duty-cycles"),
+                &key,
+                &data(replay.duty_cycle),
+                None,
+            );
+            assert_eq!(status, 202, "{}: {accepted}", replay.machine);
+            (asset, accepted["run_id"].as_str().unwrap().to_string())
+        })
+        .collect();
+    let cores: Vec<RunOutput> = REPLAYS
+        .iter()
+        .map(|replay| core_run(replay.machine, &data(replay.duty_cycle)))
+        .collect();
+    for ((replay, (asset, run)), core) in REPLAYS.iter().zip(&uploads).zip(cores) {
         let (m, file) = (replay.machine, data(replay.duty_cycle));
-        let asset = create_asset(&server, &key, m);
-        let (status, accepted) = post_csv(
-            &server,
-            &format!("/api/v1/assets/{asset}/duty-cycles"),
-            &key,
-            &file,
-            None,
-        );
-        assert_eq!(status, 202, "{m}: {accepted}");
-        let run = accepted["run_id"].as_str().unwrap().to_string();
-        let view = wait_done(&server, &key, &run);
-        let core = core_run(m, &file);
+        let view = wait_done(&server, &key, run);
         assert!(!core.hot_spots.is_empty(), "{m} has hot spots");
         let duty = {
             let table = read_table(std::fs::File::open(&file).unwrap(), "recorded").unwrap();
