@@ -14,14 +14,14 @@
 //!
 //! The energy depends on the nodes through rotating vectors `q = R z`; the
 //! gradient and Hessian follow from `dq/dPsi = -R ~z T` and the geometric
-//! term of [`super::rotated::rotated_hessian`], so the tangent is exact.
+//! term of [`super::rotated::rotated_hessian`] ([`super::joint_frame`]), so
+//! the tangent is exact.
 
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
 use super::error::{MechError, finite_vector, non_negative, positive};
+use super::joint_frame::{JointRotations, JointTriad, vector_at};
 use super::node::NodeDofs;
-use super::rotated::{rotated_hessian, rotated_jacobian};
-use crate::math::so3::{exp, tangent};
 use crate::model::{Element, EvalContext, LocalContribution, LocalState, OutputSpec, UnknownId};
 
 /// A hinge between nodes A and B.
@@ -43,10 +43,7 @@ const VECTORS: usize = 6;
 
 struct HingeState {
     d: [Vector3<f64>; 2],
-    psi: [Vector3<f64>; 2],
-    r: [Matrix3<f64>; 2],
-    t: [Matrix3<f64>; 2],
-    q: [Vector3<f64>; VECTORS],
+    rotations: JointRotations<VECTORS>,
 }
 
 impl Hinge {
@@ -71,25 +68,16 @@ impl Hinge {
         if let Some(k) = k_axial {
             non_negative(&name, "axial rotational stiffness", k)?;
         }
-        let n = axis.norm();
-        if n.is_nan() || n <= 0.0 {
-            return Err(MechError::BadOrientation {
-                element: name,
-                reason: "the hinge axis is zero",
-            });
-        }
-        let a = axis / n;
-        let helper = if a.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
-        let b = a.cross(&helper).normalize();
+        let triad = JointTriad::new(&name, &axis, "the hinge axis is zero")?;
         let mut ids = nodes[0].ids().to_vec();
         ids.extend(nodes[1].ids());
         Ok(Self {
             name,
             ids,
             offset: positions[1] - positions[0],
-            axis: a,
-            normal: b,
-            binormal: a.cross(&b),
+            axis: triad.axis,
+            normal: triad.normal,
+            binormal: triad.binormal,
             k_translation,
             k_tilt,
             k_axial,
@@ -110,18 +98,9 @@ impl Hinge {
     }
 
     fn state(&self, u: &[f64]) -> HingeState {
-        let v3 = |at: usize| Vector3::new(u[at], u[at + 1], u[at + 2]);
-        let psi = [v3(3), v3(9)];
-        let r = [exp(&psi[0]), exp(&psi[1])];
-        let t = [tangent(&psi[0]), tangent(&psi[1])];
-        let vs = self.vectors();
-        let q = std::array::from_fn(|k| r[vs[k].0] * vs[k].1);
         HingeState {
-            d: [v3(0), v3(6)],
-            psi,
-            r,
-            t,
-            q,
+            d: [vector_at(u, 0), vector_at(u, 6)],
+            rotations: JointRotations::at(u, &self.vectors()),
         }
     }
 
@@ -144,6 +123,7 @@ impl Element for Hinge {
 
     fn evaluate(&self, _ctx: &EvalContext, state: &LocalState, out: &mut LocalContribution) {
         let s = self.state(state.u);
+        let q = &s.rotations.q;
         // generalised coordinates: d_A (0..3), d_B (3..6), q_k (6 + 3k ..)
         const N: usize = 6 + 3 * VECTORS;
         let mut g = DVector::<f64>::zeros(N);
@@ -154,7 +134,7 @@ impl Element for Hinge {
             v += m;
         };
         // translation: gap = d_B - d_A + e - R_A e
-        let gap = s.d[1] - s.d[0] + self.offset - s.q[0];
+        let gap = s.d[1] - s.d[0] + self.offset - q[0];
         let kt = self.k_translation;
         let rows = [(0usize, -1.0), (3, 1.0), (6, -1.0)];
         for &(i, si) in &rows {
@@ -165,7 +145,7 @@ impl Element for Hinge {
             }
         }
         // tilt: R_B a - R_A a
-        let tilt = s.q[2] - s.q[1];
+        let tilt = q[2] - q[1];
         let kr = self.k_tilt;
         for &(i, si) in &[(9usize, -1.0), (12, 1.0)] {
             let mut gi = g.fixed_rows_mut::<3>(i);
@@ -176,7 +156,7 @@ impl Element for Hinge {
         }
         // about the axis: theta = atan2(y, x), x = q3.q4, y = q5.q4
         if let Some(kh) = self.k_axial {
-            let (theta, x, y) = Self::angle(&s.q);
+            let (theta, x, y) = Self::angle(q);
             let r2 = x * x + y * y;
             if r2 > 0.0 {
                 let (tx, ty) = (-y / r2, x / r2);
@@ -187,10 +167,10 @@ impl Element for Hinge {
                 );
                 let mut gx = DVector::<f64>::zeros(N);
                 let mut gy = DVector::<f64>::zeros(N);
-                gx.fixed_rows_mut::<3>(15).copy_from(&s.q[4]);
-                gx.fixed_rows_mut::<3>(18).copy_from(&s.q[3]);
-                gy.fixed_rows_mut::<3>(21).copy_from(&s.q[4]);
-                gy.fixed_rows_mut::<3>(18).copy_from(&s.q[5]);
+                gx.fixed_rows_mut::<3>(15).copy_from(&q[4]);
+                gx.fixed_rows_mut::<3>(18).copy_from(&q[3]);
+                gy.fixed_rows_mut::<3>(21).copy_from(&q[4]);
+                gy.fixed_rows_mut::<3>(18).copy_from(&q[5]);
                 let gt = &gx * tx + &gy * ty;
                 let mut ht = &gx * gx.transpose() * txx
                     + (&gx * gy.transpose() + &gy * gx.transpose()) * txy
@@ -207,22 +187,7 @@ impl Element for Hinge {
         let mut j = DMatrix::<f64>::zeros(N, 12);
         j.fixed_view_mut::<3, 3>(0, 0).copy_from(&i3);
         j.fixed_view_mut::<3, 3>(3, 6).copy_from(&i3);
-        let vs = self.vectors();
-        for (k, (node, z)) in vs.iter().enumerate() {
-            let jac = rotated_jacobian(&s.r[*node], &s.t[*node], z);
-            j.fixed_view_mut::<3, 3>(6 + 3 * k, 6 * node + 3).copy_from(&jac);
-        }
-        let f = j.transpose() * &g;
-        let mut k = j.transpose() * &h * &j;
-        for (kk, (node, z)) in vs.iter().enumerate() {
-            let lam = Vector3::new(g[6 + 3 * kk], g[7 + 3 * kk], g[8 + 3 * kk]);
-            if lam.norm() > 0.0 {
-                let geo = rotated_hessian(&s.psi[*node], &s.r[*node], &s.t[*node], z, &lam);
-                let at = 6 * node + 3;
-                let mut v = k.fixed_view_mut::<3, 3>(at, at);
-                v += geo;
-            }
-        }
+        let (f, k) = s.rotations.to_node_unknowns(&self.vectors(), &g, &h, j, 6);
         out.residual += f;
         out.k += k;
     }
@@ -237,16 +202,17 @@ impl Element for Hinge {
 
     fn outputs(&self, _ctx: &EvalContext, state: &LocalState, out: &mut [f64]) {
         let s = self.state(state.u);
-        out[0] = Self::angle(&s.q).0;
-        out[1] = (s.q[2] - s.q[1]).norm();
-        out[2] = self.k_translation * (s.d[1] - s.d[0] + self.offset - s.q[0]).norm();
+        let q = &s.rotations.q;
+        out[0] = Self::angle(q).0;
+        out[1] = (q[2] - q[1]).norm();
+        out[2] = self.k_translation * (s.d[1] - s.d[0] + self.offset - q[0]).norm();
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::math::so3::log;
+    use crate::math::so3::{exp, log, tangent};
     use crate::mech::node::add_node;
     use crate::model::{Model, Signals};
 

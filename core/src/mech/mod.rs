@@ -9,6 +9,7 @@ mod error;
 mod gravity;
 mod hinge;
 pub mod inertia;
+pub mod joint_frame;
 mod load;
 mod mass;
 mod node;

@@ -15,15 +15,14 @@
 //! The joint carries no force along the axis (`dE/ds = 0` is the row of `s`):
 //! whatever pushes B along the axis (a cylinder, gravity, an end stop) sets `s`.
 //! Gradients and Hessians follow from `dq/dPsi = -R ~z T` and
-//! [`super::rotated::rotated_hessian`], as in the hinge, plus the bilinear
-//! term `-s R_A a` of the gap.
+//! [`super::rotated::rotated_hessian`] through the kinematics shared with the
+//! hinge ([`super::joint_frame`]), plus the bilinear term `-s R_A a` of the gap.
 
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
 use super::error::{MechError, finite_vector, positive};
+use super::joint_frame::{JointRotations, JointTriad, vector_at};
 use super::node::NodeDofs;
-use super::rotated::{rotated_hessian, rotated_jacobian};
-use crate::math::so3::{exp, tangent};
 use crate::model::{Element, EvalContext, LocalContribution, LocalState, OutputSpec, UnknownId};
 
 /// Number of rotating vectors `q_k = R z_k`: `R_A e, R_A a, R_B a, R_A b, R_B b, R_A c, R_B c`.
@@ -64,16 +63,7 @@ impl SlidingJoint {
         finite_vector(&name, "axis", &axis)?;
         positive(&name, "translational stiffness", k_translation)?;
         positive(&name, "rotational stiffness", k_rotation)?;
-        let n = axis.norm();
-        if n.is_nan() || n <= 0.0 {
-            return Err(MechError::BadOrientation {
-                element: name,
-                reason: "the slide axis is zero",
-            });
-        }
-        let a = axis / n;
-        let helper = if a.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
-        let b = a.cross(&helper).normalize();
+        let triad = JointTriad::new(&name, &axis, "the slide axis is zero")?;
         let mut ids = nodes[0].ids().to_vec();
         ids.extend(nodes[1].ids());
         ids.push(slide);
@@ -81,9 +71,9 @@ impl SlidingJoint {
             name,
             ids,
             offset: positions[1] - positions[0],
-            axis: a,
-            normal: b,
-            binormal: a.cross(&b),
+            axis: triad.axis,
+            normal: triad.normal,
+            binormal: triad.binormal,
             k_translation,
             k_rotation,
         })
@@ -103,29 +93,13 @@ impl SlidingJoint {
     }
 
     /// Rotations, tangents and rotating vectors at local state `u`.
-    #[allow(clippy::type_complexity)]
-    fn kinematics(
-        &self,
-        u: &[f64],
-    ) -> (
-        [Vector3<f64>; 2],
-        [Matrix3<f64>; 2],
-        [Matrix3<f64>; 2],
-        [Vector3<f64>; VECTORS],
-    ) {
-        let v3 = |at: usize| Vector3::new(u[at], u[at + 1], u[at + 2]);
-        let psi = [v3(3), v3(9)];
-        let r = [exp(&psi[0]), exp(&psi[1])];
-        let t = [tangent(&psi[0]), tangent(&psi[1])];
-        let vs = self.vectors();
-        let q = std::array::from_fn(|k| r[vs[k].0] * vs[k].1);
-        (psi, r, t, q)
+    fn kinematics(&self, u: &[f64]) -> JointRotations<VECTORS> {
+        JointRotations::at(u, &self.vectors())
     }
 
     /// The translational gap `x_B - x_A - R_A (e + s a)`.
     fn gap(&self, u: &[f64], q: &[Vector3<f64>; VECTORS]) -> Vector3<f64> {
-        let v3 = |at: usize| Vector3::new(u[at], u[at + 1], u[at + 2]);
-        v3(6) - v3(0) + self.offset - q[0] - q[1] * u[12]
+        vector_at(u, 6) - vector_at(u, 0) + self.offset - q[0] - q[1] * u[12]
     }
 }
 
@@ -141,8 +115,9 @@ impl Element for SlidingJoint {
     fn evaluate(&self, _ctx: &EvalContext, state: &LocalState, out: &mut LocalContribution) {
         let u = state.u;
         let s = u[12];
-        let (psi, r, t, q) = self.kinematics(u);
-        let gap = self.gap(u, &q);
+        let rotations = self.kinematics(u);
+        let q = &rotations.q;
+        let gap = self.gap(u, q);
         let i3 = Matrix3::<f64>::identity();
         // d gap / d y
         let mut dg = DMatrix::<f64>::zeros(3, N);
@@ -178,22 +153,7 @@ impl Element for SlidingJoint {
         j.fixed_view_mut::<3, 3>(0, 0).copy_from(&i3);
         j.fixed_view_mut::<3, 3>(3, 6).copy_from(&i3);
         j[(6, 12)] = 1.0;
-        let vs = self.vectors();
-        for (k, (node, z)) in vs.iter().enumerate() {
-            let jac = rotated_jacobian(&r[*node], &t[*node], z);
-            j.fixed_view_mut::<3, 3>(7 + 3 * k, 6 * node + 3).copy_from(&jac);
-        }
-        let f = j.transpose() * &g;
-        let mut kk = j.transpose() * &h * &j;
-        for (k, (node, z)) in vs.iter().enumerate() {
-            let lam = Vector3::new(g[7 + 3 * k], g[8 + 3 * k], g[9 + 3 * k]);
-            if lam.norm() > 0.0 {
-                let geo = rotated_hessian(&psi[*node], &r[*node], &t[*node], z, &lam);
-                let at = 6 * node + 3;
-                let mut v = kk.fixed_view_mut::<3, 3>(at, at);
-                v += geo;
-            }
-        }
+        let (f, kk) = rotations.to_node_unknowns(&self.vectors(), &g, &h, j, 7);
         out.residual += f;
         out.k += kk;
     }
@@ -203,7 +163,7 @@ impl Element for SlidingJoint {
     }
 
     fn outputs(&self, _ctx: &EvalContext, state: &LocalState, out: &mut [f64]) {
-        let (_, _, _, q) = self.kinematics(state.u);
+        let q = self.kinematics(state.u).q;
         out[0] = state.u[12];
         out[1] = self.k_translation * self.gap(state.u, &q).norm();
     }
@@ -212,6 +172,7 @@ impl Element for SlidingJoint {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::math::so3::exp;
     use crate::mech::{MomentKind, NodalLoad, TranslationalSpring, add_node};
     use crate::model::jacobian_check::{JacobianCheck, StateBox, check_jacobians};
     use crate::model::{Field, Model, Order, Prescribed, Signals};
