@@ -274,6 +274,99 @@ mod tests {
         v
     }
 
+    /// Reversals of a whole history written plainly from ASTM E1049-85
+    /// section 3.1.5 with the gate of the module doc: the first sample, then
+    /// each extreme (a plateau's first sample) once the signal has moved back
+    /// from it by more than `gate`, and the last extreme reached.
+    fn plain_reversals(samples: &[f64], gate: f64) -> Vec<Reversal> {
+        let mut reversals = vec![Reversal {
+            value: samples[0],
+            index: 0,
+        }];
+        let mut extreme: Option<(Reversal, f64)> = None;
+        for (k, &x) in samples.iter().enumerate().skip(1) {
+            let here = Reversal {
+                value: x,
+                index: k as u64,
+            };
+            match extreme {
+                None => {
+                    if (x - samples[0]).abs() > gate {
+                        extreme = Some((here, (x - samples[0]).signum()));
+                    }
+                }
+                Some((e, direction)) => {
+                    if (x - e.value) * direction > 0.0 {
+                        extreme = Some((here, direction));
+                    } else if (e.value - x) * direction > gate {
+                        reversals.push(e);
+                        extreme = Some((here, -direction));
+                    }
+                }
+            }
+        }
+        reversals.extend(extreme.map(|(e, _)| e));
+        reversals
+    }
+
+    /// The ASTM E1049-85 three-point rainflow count (section 5.4.4) written
+    /// plainly: push each reversal; while X (the latest range) >= Y (the one
+    /// before), count Y as a half cycle if it holds the starting point (the
+    /// stack bottom, which then moves on) or else as one cycle whose two
+    /// reversals leave; at the end every range left counts as a half cycle.
+    fn plain_astm_three_point(samples: &[f64], gate: f64) -> Vec<Cycle> {
+        let mut stack: Vec<Reversal> = Vec::new();
+        let mut cycles = Vec::new();
+        for r in plain_reversals(samples, gate) {
+            stack.push(r);
+            while stack.len() >= 3 {
+                let n = stack.len();
+                let x = (stack[n - 1].value - stack[n - 2].value).abs();
+                let y = (stack[n - 2].value - stack[n - 3].value).abs();
+                if x < y {
+                    break;
+                }
+                if n == 3 {
+                    cycles.push(Cycle::between(stack[0], stack[1], 0.5));
+                    stack.remove(0);
+                } else {
+                    cycles.push(Cycle::between(stack[n - 3], stack[n - 2], 1.0));
+                    stack.drain(n - 3..n - 1);
+                }
+            }
+        }
+        for pair in stack.windows(2) {
+            cycles.push(Cycle::between(pair[0], pair[1], 0.5));
+        }
+        cycles
+    }
+
+    /// An integer random walk longer than a processing block (steps -3..=3,
+    /// a zero step is a plateau), so chunks and blocks end anywhere.
+    fn long_walk() -> impl Strategy<Value = Vec<f64>> {
+        prop::collection::vec(-3i32..=3, 1..6000).prop_map(|steps| {
+            let mut level = 0i32;
+            steps
+                .into_iter()
+                .map(|step| {
+                    level += step;
+                    f64::from(level)
+                })
+                .collect()
+        })
+    }
+
+    /// Integer-valued levels held for 1 to 4 samples: many plateaus, also at
+    /// the start and end of the history.
+    fn signal_with_plateaus() -> impl Strategy<Value = Vec<f64>> {
+        prop::collection::vec((-30i32..30, 1usize..5), 1..200).prop_map(|levels| {
+            levels
+                .into_iter()
+                .flat_map(|(level, hold)| std::iter::repeat_n(f64::from(level), hold))
+                .collect()
+        })
+    }
+
     /// A tampered state is refused instead of counting nonsense.
     #[test]
     fn inconsistent_state_is_rejected() {
@@ -395,6 +488,19 @@ mod tests {
                 out
             };
             prop_assert_eq!(merge(three), merge(four));
+        }
+
+        /// The streaming counter (block reversal extraction and block stack
+        /// reduction), fed in random chunks with the state saved and restored
+        /// between them, gives exactly the cycles of the plain ASTM E1049-85
+        /// three-point count: values, counting order and sample indices.
+        #[test]
+        fn streaming_count_equals_plain_astm_three_point(samples in prop_oneof![signal(), signal_with_plateaus(), long_walk()],
+                                                        sizes in prop::collection::vec(1usize..3000, 1..6),
+                                                        gate in prop::sample::select(vec![0.0, 0.5, 2.0, 7.0])) {
+            let expected = plain_astm_three_point(&samples, gate);
+            prop_assert_eq!(count_chunked(&samples, gate, &sizes), expected.clone());
+            prop_assert_eq!(count_whole(&samples, gate), expected);
         }
 
         /// With a hysteresis gate every counted range exceeds the gate.
