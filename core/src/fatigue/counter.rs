@@ -99,8 +99,10 @@ impl RainflowCounter {
     }
 
     /// Counts the next chunk of the history; closed cycles go to `sink` in
-    /// counting order. A non-finite sample is an error and leaves the state
-    /// untouched.
+    /// counting order. A non-finite sample is an error that leaves the state
+    /// untouched and sends nothing to `sink`: the whole chunk is checked
+    /// before any of it is counted, since a cycle handed to the sink cannot
+    /// be taken back.
     pub fn feed<S: CycleSink + ?Sized>(&mut self, samples: &[f64], sink: &mut S) -> Result<(), FatigueError> {
         if let Some(k) = first_non_finite(samples) {
             return Err(FatigueError::NonFiniteSample {
