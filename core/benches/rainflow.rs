@@ -5,7 +5,8 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use hydrotwin_core::fatigue::{Cycle, RainflowCounter, Reversal, ReversalDetector};
+use hydrotwin_core::fatigue::rainflow::push_reversals;
+use hydrotwin_core::fatigue::{Cycle, RainflowCounter, Reversal, ReversalDetector, extract_reversals};
 
 const SAMPLES: usize = 10_000_000;
 
@@ -55,6 +56,24 @@ fn bench(c: &mut Criterion) {
                 n += d.extract(block, &mut buf);
             }
             black_box(n)
+        })
+    });
+    // The stack reduction part alone, over the reversals extracted beforehand
+    // and pushed in blocks as the counter does.
+    group.bench_function("stack_reduction_only", |b| {
+        let reversals = extract_reversals(&signal, 0.0);
+        b.iter(|| {
+            let mut stack = Vec::new();
+            let mut count = 0.0;
+            let mut largest = 0.0f64;
+            let mut sink = |c: &Cycle| {
+                count += c.count;
+                largest = largest.max(c.range);
+            };
+            for block in black_box(&reversals).chunks(1024) {
+                push_reversals(&mut stack, block, &mut sink);
+            }
+            black_box((count, largest, stack.len()))
         })
     });
     group.finish();
