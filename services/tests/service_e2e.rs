@@ -1,5 +1,6 @@
 //! End to end: the real `hydrotwin serve` process on a free port with a
-//! temporary SQLite file, keys made with `hydrotwin keys create`, recorded
+//! temporary SQLite file and, when `HYDROTWIN_TEST_POSTGRES_URL` names a
+//! PostgreSQL database, again on a fresh database of that server; keys made with `hydrotwin keys create`, recorded
 //! duty cycles from tests/data replayed through the HTTP API. The stored
 //! series must equal `core::twin::run` computed here bit for bit, and the
 //! damage must equal `core::fatigue` counted over the concatenated history.
@@ -41,6 +42,30 @@ impl Drop for TempDir {
     fn drop(&mut self) {
         let _ = std::fs::remove_dir_all(&self.0);
     }
+}
+
+/// A new, empty database on the PostgreSQL server of
+/// `HYDROTWIN_TEST_POSTGRES_URL` (each test its own, so tests stay
+/// independent); `None`, with a printed notice, when the variable is unset.
+fn postgres_database(test: &str) -> Option<String> {
+    let Ok(url) = std::env::var("HYDROTWIN_TEST_POSTGRES_URL") else {
+        println!("skipped {test} on PostgreSQL: HYDROTWIN_TEST_POSTGRES_URL is not set");
+        return None;
+    };
+    let (server, _) = url.rsplit_once('/').expect("a database URL ends in /NAME");
+    let name = format!("hydrotwin_e2e_{test}_{}", hydrotwin_service::store::new_id());
+    let runtime = tokio::runtime::Runtime::new().unwrap();
+    runtime.block_on(async {
+        use sqlx::Connection;
+        sqlx::any::install_default_drivers();
+        let mut admin = sqlx::AnyConnection::connect(&url).await.unwrap();
+        sqlx::raw_sql(sqlx::AssertSqlSafe(format!("CREATE DATABASE {name}")))
+            .execute(&mut admin)
+            .await
+            .unwrap();
+        admin.close().await.unwrap();
+    });
+    Some(format!("{server}/{name}"))
 }
 
 /// A running `hydrotwin serve`, killed on drop.
@@ -210,7 +235,19 @@ fn floats(v: &Value) -> Vec<f64> {
 #[test]
 fn cmm_lift_duty_cycles_replayed_match_core_and_tenants_are_isolated() {
     let dir = TempDir::new("replay");
-    let db = dir.database();
+    replay_matches_core_and_isolates_tenants(&dir.database());
+}
+
+/// The replay test on PostgreSQL.
+#[test]
+fn cmm_lift_duty_cycles_replayed_match_core_and_tenants_are_isolated_on_postgres() {
+    if let Some(db) = postgres_database("replay") {
+        replay_matches_core_and_isolates_tenants(&db);
+    }
+}
+
+fn replay_matches_core_and_isolates_tenants(db: &str) {
+    let db = db.to_string();
     let key = create_key(&db, "acme");
     let other = create_key(&db, "globex");
     let server = Server::start(&db, &["--max-body-bytes", "1000000"]);
@@ -318,7 +355,19 @@ fn cmm_lift_duty_cycles_replayed_match_core_and_tenants_are_isolated() {
 #[test]
 fn machines_errors_and_limits() {
     let dir = TempDir::new("errors");
-    let db = dir.database();
+    machines_errors_and_limits_on(&dir.database());
+}
+
+/// Machines, errors and limits on PostgreSQL.
+#[test]
+fn machines_errors_and_limits_on_postgres() {
+    if let Some(db) = postgres_database("errors") {
+        machines_errors_and_limits_on(&db);
+    }
+}
+
+fn machines_errors_and_limits_on(db: &str) {
+    let db = db.to_string();
     let key = create_key(&db, "acme");
     let other = create_key(&db, "globex");
     let server = Server::start(&db, &["--max-body-bytes", "100000"]);
@@ -400,7 +449,19 @@ fn machines_errors_and_limits() {
 #[test]
 fn killed_service_resumes_its_runs_exactly_once() {
     let dir = TempDir::new("restart");
-    let db = dir.database();
+    killed_service_resumes_on(&dir.database());
+}
+
+/// The restart test on PostgreSQL.
+#[test]
+fn killed_service_resumes_its_runs_exactly_once_on_postgres() {
+    if let Some(db) = postgres_database("restart") {
+        killed_service_resumes_on(&db);
+    }
+}
+
+fn killed_service_resumes_on(db: &str) {
+    let db = db.to_string();
     let key = create_key(&db, "acme");
     let server = Server::start(&db, &["--api-only"]);
     let asset = create_asset(&server, &key, "cmm-lift");
@@ -419,13 +480,15 @@ fn killed_service_resumes_its_runs_exactly_once() {
         "the run must still be pending when the process dies"
     );
     server.kill9();
-    // a worker claims it and dies mid-run
+    // a worker claims it and dies mid-run (its lease expires unrenewed)
     let runtime = tokio::runtime::Runtime::new().unwrap();
     runtime.block_on(async {
         let store = hydrotwin_service::store::Store::open(&db).await.unwrap();
-        assert!(store.claim_run(&run).await.unwrap());
+        let lease = hydrotwin_service::store::Lease::for_this_process(Duration::from_millis(1));
+        assert!(store.claim_run(&run, &lease).await.unwrap());
         store.close().await;
     });
+    std::thread::sleep(Duration::from_millis(5));
 
     let server = Server::start(&db, &[]);
     let view = wait_done(&server, &key, &run);
@@ -436,4 +499,98 @@ fn killed_service_resumes_its_runs_exactly_once() {
     assert!(hot_spots > 0);
     assert_eq!(history.len(), hot_spots, "one damage point per hot spot: {life}");
     assert!(history.iter().all(|p| p["run_id"] == run.as_str()));
+}
+
+/// kill -9 of the server while it simulates a run (status `running`,
+/// progress reported, its lease held by the dead process): a restarted server
+/// queues it again once the 1 s lease has expired and runs it to the end;
+/// the run is done after two attempts and counted into the asset exactly
+/// once: one damage point per hot spot, the damage equal to one
+/// `FatigueAccumulator` over the core's stress series of the duty cycle.
+#[test]
+fn killed_mid_run_completes_exactly_once() {
+    let dir = TempDir::new("midrun");
+    killed_mid_run_completes_exactly_once_on(&dir.database());
+}
+
+/// The mid-run kill on PostgreSQL.
+#[test]
+fn killed_mid_run_completes_exactly_once_on_postgres() {
+    if let Some(db) = postgres_database("midrun") {
+        killed_mid_run_completes_exactly_once_on(&db);
+    }
+}
+
+fn killed_mid_run_completes_exactly_once_on(db: &str) {
+    let key = create_key(db, "acme");
+    let server = Server::start(db, &["--lease-s", "1"]);
+    let asset = create_asset(&server, &key, "cmm-lift");
+    let file = data("cmm-lift-duty-1.csv");
+    let (status, accepted) = post_csv(
+        &server,
+        &format!("/api/v1/assets/{asset}/duty-cycles"),
+        &key,
+        &file,
+        None,
+    );
+    assert_eq!(status, 202, "{accepted}");
+    let run = accepted["run_id"].as_str().unwrap().to_string();
+    let start = Instant::now();
+    loop {
+        let (_, view) = get(&server, &format!("/api/v1/runs/{run}"), &key);
+        assert_ne!(
+            view["status"], "done",
+            "the run finished before the server could be killed"
+        );
+        if view["status"] == "running" && view["progress"].as_f64().unwrap_or(0.0) > 0.0 {
+            break;
+        }
+        assert!(
+            start.elapsed() < Duration::from_secs(60),
+            "the run never started: {view}"
+        );
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    server.kill9();
+    let runtime = tokio::runtime::Runtime::new().unwrap();
+    runtime.block_on(async {
+        let store = hydrotwin_service::store::Store::open(db).await.unwrap();
+        let r = store.run_by_id(&run).await.unwrap().unwrap();
+        assert_eq!(
+            (r.status, r.attempts),
+            (hydrotwin_service::store::RunStatus::Running, 1)
+        );
+        store.close().await;
+    });
+
+    let server = Server::start(db, &["--lease-s", "1"]);
+    let view = wait_done(&server, &key, &run);
+    assert_eq!(view["attempts"].as_i64(), Some(2), "{view}");
+    let (_, life) = get(&server, &format!("/api/v1/assets/{asset}/life"), &key);
+    let history = life["history"].as_array().unwrap();
+    let core = core_run("cmm-lift", &file);
+    assert_eq!(
+        history.len(),
+        core.hot_spots.len(),
+        "one damage point per hot spot: {life}"
+    );
+    assert!(history.iter().all(|p| p["run_id"] == run.as_str()));
+    for h in &core.hot_spots {
+        let model = DamageModel::plain(catalogue::curve(&h.curve).unwrap());
+        let mut acc = FatigueAccumulator::new(model, HYSTERESIS_MPA).unwrap();
+        acc.feed(&h.stress_pa.iter().map(|s| s * 1e-6).collect::<Vec<_>>())
+            .unwrap();
+        let got = life["hot_spots"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|x| x["hot_spot"] == h.name.as_str())
+            .unwrap();
+        assert_eq!(
+            got["damage"].as_f64().unwrap(),
+            acc.report().unwrap().damage(),
+            "{}",
+            h.name
+        );
+    }
 }

@@ -28,6 +28,10 @@ pub struct ServeArgs {
     /// Serve the API only, run no jobs (another replica on the same database runs them).
     #[arg(long)]
     pub api_only: bool,
+    /// Lease on a claimed run, s: renewed every third of it while the run goes
+    /// on; when a process dies, its runs are queued again this long after.
+    #[arg(long, default_value_t = 30.0)]
+    pub lease_s: f64,
     /// Largest request body, bytes.
     #[arg(long, default_value_t = 32 * 1024 * 1024)]
     pub max_body_bytes: usize,
@@ -43,6 +47,9 @@ pub fn run(args: &ServeArgs) -> anyhow::Result<String> {
         .try_init();
     if !(args.run_wall_time_s.is_finite() && args.run_wall_time_s > 0.0) {
         anyhow::bail!("--run-wall-time-s must be positive");
+    }
+    if !(args.lease_s.is_finite() && args.lease_s >= 0.01 && args.lease_s <= 86_400.0) {
+        anyhow::bail!("--lease-s must be between 0.01 and 86400 s");
     }
     let workers = if args.api_only {
         0
@@ -61,6 +68,7 @@ pub fn run(args: &ServeArgs) -> anyhow::Result<String> {
             ..UploadLimits::default()
         },
         demo: args.demo,
+        lease: Duration::from_secs_f64(args.lease_s),
     };
     let runtime = tokio::runtime::Runtime::new()?;
     runtime.block_on(serve(config, |addr, demo_key| {

@@ -7,10 +7,10 @@ use std::time::Duration;
 
 use hydrotwin_core::twin::{self, RunOptions, RunOutput};
 
-use super::fatigue::count_run_into_asset;
+use super::fatigue::{Finished, count_and_finish};
 use super::summary::RunSummary;
 use crate::machine_source::resolve_machine;
-use crate::store::Store;
+use crate::store::{Lease, Store};
 
 /// Limits of one run.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -19,32 +19,53 @@ pub struct RunLimits {
     pub wall_time: Option<Duration>,
 }
 
-/// Runs a claimed run to its end: `Ok(())` when done, `Err(reason)` when it
-/// failed (the reason is stored with the run either way).
-pub async fn execute_run(
-    store: &Store,
-    run_id: &str,
-    limits: RunLimits,
-    fatigue_lock: &tokio::sync::Mutex<()>,
-) -> Result<(), String> {
-    let outcome = simulate_and_store(store, run_id, limits, fatigue_lock).await;
-    match &outcome {
-        Ok(()) => {}
-        Err(reason) => {
-            if let Err(e) = store.fail_run(run_id, reason).await {
-                tracing::error!(run = run_id, error = %e, "cannot mark run failed");
-            }
-        }
-    }
-    outcome
+/// How a claimed run ended for this worker.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum RunOutcome {
+    /// Simulated, stored, counted and marked done.
+    Done,
+    /// Marked failed with this reason.
+    Failed(String),
+    /// The lease expired before the run was finished (the run was queued
+    /// again for another worker): nothing of this attempt was kept.
+    LeaseLost,
 }
 
-async fn simulate_and_store(
-    store: &Store,
-    run_id: &str,
-    limits: RunLimits,
-    fatigue_lock: &tokio::sync::Mutex<()>,
-) -> Result<(), String> {
+/// Runs a run claimed under `lease` to its end, renewing the lease meanwhile.
+pub async fn execute_run(store: &Store, run_id: &str, limits: RunLimits, lease: &Lease) -> RunOutcome {
+    let renewal = {
+        let (store, lease, id) = (store.clone(), lease.clone(), run_id.to_string());
+        tokio::spawn(async move {
+            loop {
+                tokio::time::sleep(lease.duration / 3).await;
+                match store.renew_lease(&id, &lease).await {
+                    Ok(true) => {}
+                    Ok(false) => {
+                        tracing::warn!(run = %id, "the lease on the run expired; another worker may run it");
+                        return;
+                    }
+                    Err(e) => tracing::warn!(run = %id, error = %e, "cannot renew the lease"),
+                }
+            }
+        })
+    };
+    let outcome = simulate_and_store(store, run_id, limits, lease).await;
+    renewal.abort();
+    match outcome {
+        Ok(Finished::Done) => RunOutcome::Done,
+        Ok(Finished::LeaseLost) => RunOutcome::LeaseLost,
+        Err(reason) => match store.fail_run(run_id, &lease.worker, &reason).await {
+            Ok(true) => RunOutcome::Failed(reason),
+            Ok(false) => RunOutcome::LeaseLost,
+            Err(e) => {
+                tracing::error!(run = run_id, error = %e, "cannot mark run failed");
+                RunOutcome::Failed(reason)
+            }
+        },
+    }
+}
+
+async fn simulate_and_store(store: &Store, run_id: &str, limits: RunLimits, lease: &Lease) -> Result<Finished, String> {
     let db = |e: crate::store::StoreError| e.to_string();
     let run = store.run_by_id(run_id).await.map_err(db)?.ok_or("the run vanished")?;
     let duty = store
@@ -65,6 +86,7 @@ async fn simulate_and_store(
     let progress = Arc::new(AtomicU64::new(0f64.to_bits()));
     let reporter = {
         let (store, progress, id) = (store.clone(), progress.clone(), run_id.to_string());
+        let worker = lease.worker.clone();
         tokio::spawn(async move {
             let mut last = -1.0;
             loop {
@@ -72,7 +94,7 @@ async fn simulate_and_store(
                 let p = f64::from_bits(progress.load(Ordering::Relaxed));
                 if p != last {
                     last = p;
-                    let _ = store.set_progress(&id, p).await;
+                    let _ = store.set_progress(&id, &worker, p).await;
                 }
             }
         })
@@ -96,30 +118,14 @@ async fn simulate_and_store(
         Err(join) => return Err(format!("the simulation stopped unexpectedly: {join}")),
     };
 
-    store.put_series(run_id, "time_s", &output.time_s).await.map_err(db)?;
+    let mut series: Vec<(String, &[f64])> = vec![("time_s".to_string(), &output.time_s)];
     for h in &output.hot_spots {
-        store
-            .put_series(run_id, &format!("hs:{}", h.name), &h.stress_pa)
-            .await
-            .map_err(db)?;
+        series.push((format!("hs:{}", h.name), &h.stress_pa));
     }
     let mut summary = RunSummary::of(&asset.fields.machine, &output)?;
     let text = serde_json::to_string(&summary).map_err(|e| e.to_string())?;
-    store.set_summary(run_id, &text).await.map_err(db)?;
-    {
-        let _one_at_a_time = fatigue_lock.lock().await;
-        count_run_into_asset(store, &run.asset_id, run_id).await?;
+    if !store.put_run_output(run_id, lease, &series, &text).await.map_err(db)? {
+        return Ok(Finished::LeaseLost);
     }
-    let rows = store.fatigue_rows(&run.asset_id).await.map_err(db)?;
-    let history = store.damage_history(&run.asset_id).await.map_err(db)?;
-    for h in &mut summary.hot_spots {
-        h.asset_damage = history
-            .iter()
-            .find(|p| p.run_id == run_id && p.hot_spot == h.id)
-            .map(|p| p.damage + asset.fields.prior_damage)
-            .or_else(|| rows.iter().find(|r| r.hot_spot == h.id).map(|r| r.damage));
-    }
-    let text = serde_json::to_string(&summary).map_err(|e| e.to_string())?;
-    store.finish_run(run_id, &text).await.map_err(db)?;
-    Ok(())
+    count_and_finish(store, &asset, run_id, lease, &mut summary).await
 }

@@ -11,7 +11,12 @@ use hydrotwin_core::fatigue::{
 use serde::Serialize;
 
 use super::summary::RunSummary;
-use crate::store::{Asset, DamagePoint, FatigueRow, Store};
+use sqlx::AnyConnection;
+
+use crate::store::{
+    Asset, DamagePoint, FatigueRow, Lease, Store, damage_history_in, done_runs_in_time_order_in, fatigue_rows_in,
+    finish_run_in, lock_asset_fatigue_in, reset_fatigue_in, save_fatigue_in,
+};
 
 /// Rainflow hysteresis gate, MPa (0: every reversal counts).
 pub const HYSTERESIS_MPA: f64 = 0.0;
@@ -23,23 +28,77 @@ fn fault(e: impl std::fmt::Display) -> String {
     e.to_string()
 }
 
-/// Counts the finished run `run` (its series stored, its summary saved) into
-/// its asset's fatigue. `runs` are the asset's counted runs in time order
-/// including this one.
-pub async fn count_run_into_asset(store: &Store, asset: &str, run: &str) -> Result<(), String> {
-    let runs = store.done_runs_in_time_order(asset, Some(run)).await.map_err(fault)?;
+/// Whether a run was finished by this worker.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Finished {
+    /// Counted into its asset and marked done, in one transaction.
+    Done,
+    /// The worker's lease on the run had expired (another worker holds it or
+    /// has finished it): nothing was counted or changed.
+    LeaseLost,
+}
+
+/// Counts the run `run` (its series stored, its summary saved) into its
+/// asset's fatigue and marks it done with `summary` (each hot spot's asset
+/// damage filled in), all in one transaction that holds the asset's fatigue
+/// lock (`lock_asset_fatigue_in`), so counts of one asset never overlap, across
+/// replicas too, and a run is counted exactly once: the transaction commits
+/// only while `lease` still holds the run.
+pub async fn count_and_finish(
+    store: &Store,
+    asset: &Asset,
+    run: &str,
+    lease: &Lease,
+    summary: &mut RunSummary,
+) -> Result<Finished, String> {
+    let mut tx = store.pool().begin().await.map_err(fault)?;
+    lock_asset_fatigue_in(&mut tx, &asset.id, &lease.worker, run)
+        .await
+        .map_err(fault)?;
+    count_run_into_asset(store, &mut tx, &asset.id, run).await?;
+    let rows = fatigue_rows_in(&mut tx, &asset.id).await.map_err(fault)?;
+    let history = damage_history_in(&mut tx, &asset.id).await.map_err(fault)?;
+    for h in &mut summary.hot_spots {
+        h.asset_damage = history
+            .iter()
+            .find(|p| p.run_id == run && p.hot_spot == h.id)
+            .map(|p| p.damage + asset.fields.prior_damage)
+            .or_else(|| rows.iter().find(|r| r.hot_spot == h.id).map(|r| r.damage));
+    }
+    let text = serde_json::to_string(&summary).map_err(fault)?;
+    if !finish_run_in(&mut tx, run, &lease.worker, &text).await.map_err(fault)? {
+        tx.rollback().await.map_err(fault)?;
+        return Ok(Finished::LeaseLost);
+    }
+    tx.commit().await.map_err(fault)?;
+    Ok(Finished::Done)
+}
+
+/// Counts the run `run` into its asset's fatigue inside `conn`'s
+/// transaction: in time order after everything counted so far, or, when it
+/// starts before the latest duty cycle counted, by recounting the asset's
+/// finished runs and this one from the start.
+pub async fn count_run_into_asset(
+    store: &Store,
+    conn: &mut AnyConnection,
+    asset: &str,
+    run: &str,
+) -> Result<(), String> {
+    let runs = done_runs_in_time_order_in(conn, asset, Some(run))
+        .await
+        .map_err(fault)?;
     let Some(&(_, start_s, duration_s)) = runs.iter().find(|(id, _, _)| id == run) else {
         return Err(format!("run {run} is not a run of asset {asset}"));
     };
-    let rows = store.fatigue_rows(asset).await.map_err(fault)?;
+    let rows = fatigue_rows_in(conn, asset).await.map_err(fault)?;
     if rows.iter().all(|r| r.last_start_s < start_s) {
-        return count_one(store, asset, run, start_s, duration_s, rows).await;
+        return count_one(store, conn, asset, run, start_s, duration_s, rows).await;
     }
     // out of order: recount from the start of the asset's history
-    store.reset_fatigue(asset).await.map_err(fault)?;
+    reset_fatigue_in(conn, asset).await.map_err(fault)?;
     for (id, start, duration) in &runs {
-        let rows = store.fatigue_rows(asset).await.map_err(fault)?;
-        count_one(store, asset, id, *start, *duration, rows).await?;
+        let rows = fatigue_rows_in(conn, asset).await.map_err(fault)?;
+        count_one(store, conn, asset, id, *start, *duration, rows).await?;
     }
     Ok(())
 }
@@ -47,6 +106,7 @@ pub async fn count_run_into_asset(store: &Store, asset: &str, run: &str) -> Resu
 /// Feeds one run's hot-spot series into the saved states.
 async fn count_one(
     store: &Store,
+    conn: &mut AnyConnection,
     asset: &str,
     run: &str,
     start_s: f64,
@@ -93,7 +153,7 @@ async fn count_one(
             damage_increment: report.damage() - before,
             damage: report.damage(),
         };
-        store.save_fatigue(asset, &row, &point).await.map_err(fault)?;
+        save_fatigue_in(conn, asset, &row, &point).await.map_err(fault)?;
     }
     Ok(())
 }

@@ -8,7 +8,9 @@ mod fatigue;
 mod summary;
 mod worker;
 
-pub use execute::{RunLimits, execute_run};
-pub use fatigue::{HYSTERESIS_MPA, HotSpotLife, LIFE_WINDOW_HOURS, asset_life, count_run_into_asset};
+pub use execute::{RunLimits, RunOutcome, execute_run};
+pub use fatigue::{
+    Finished, HYSTERESIS_MPA, HotSpotLife, LIFE_WINDOW_HOURS, asset_life, count_and_finish, count_run_into_asset,
+};
 pub use summary::{HotSpotSummary, RunSummary, SensorSummary};
-pub use worker::{Jobs, Metrics, RUN_BUCKETS_S};
+pub use worker::{DEFAULT_LEASE, Jobs, Metrics, RUN_BUCKETS_S};

@@ -1,7 +1,8 @@
 //! The worker pool: at most `workers` runs at a time (the CPU count by
-//! default), each claimed from the store with a status transition, so a run
-//! starts once even with several replicas. Runs left `running` by a process
-//! that died are queued again when the pool starts.
+//! default), each claimed from the store under this process's lease and the
+//! lease renewed while it runs, so a run is run by one worker at a time even
+//! with several replicas on one database. Runs whose lease expired (their
+//! worker died or stalled) are queued again by whichever pool looks first.
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -9,8 +10,8 @@ use std::time::{Duration, Instant};
 
 use tokio::sync::{Notify, Semaphore, watch};
 
-use super::execute::{RunLimits, execute_run};
-use crate::store::{Store, StoreError};
+use super::execute::{RunLimits, RunOutcome, execute_run};
+use crate::store::{Lease, Store, StoreError};
 
 /// Counters the service exports at /metrics.
 #[derive(Debug, Default)]
@@ -51,8 +52,12 @@ pub struct Jobs {
     pub metrics: Arc<Metrics>,
     pub limits: RunLimits,
     pub workers: usize,
-    fatigue_lock: Arc<tokio::sync::Mutex<()>>,
+    /// This process's claim on the runs it runs.
+    pub lease: Lease,
 }
+
+/// Default lease on a claimed run; renewed every third of it.
+pub const DEFAULT_LEASE: Duration = Duration::from_secs(30);
 
 impl Jobs {
     pub fn new(store: Store, metrics: Arc<Metrics>, limits: RunLimits, workers: usize) -> Self {
@@ -62,8 +67,14 @@ impl Jobs {
             metrics,
             limits,
             workers: workers.max(1),
-            fatigue_lock: Arc::new(tokio::sync::Mutex::new(())),
+            lease: Lease::for_this_process(DEFAULT_LEASE),
         }
+    }
+
+    /// The same pool with leases of `duration` (at least 3 ms).
+    pub fn with_lease(mut self, duration: Duration) -> Self {
+        self.lease.duration = duration.max(Duration::from_millis(3));
+        self
     }
 
     /// Tells the pool that a run was queued.
@@ -71,20 +82,31 @@ impl Jobs {
         self.notify.notify_one();
     }
 
-    /// Queues interrupted runs again and starts the pool; it stops claiming
-    /// when `shutdown` turns true (runs in flight are left to finish or, if the
-    /// process ends first, to run again at the next start).
+    /// Starts the pool; it stops claiming when `shutdown` turns true (runs in
+    /// flight are left to finish; [`Jobs::release`] queues them again for
+    /// another replica when the process stops first).
     pub async fn start(&self, shutdown: watch::Receiver<bool>) -> Result<tokio::task::JoinHandle<()>, StoreError> {
-        let requeued = self.store.requeue_interrupted().await?;
-        if requeued > 0 {
-            tracing::info!(requeued, "runs interrupted by the last shutdown are queued again");
-        }
+        self.requeue_expired().await?;
         let jobs = self.clone();
         Ok(tokio::spawn(async move { jobs.claim_loop(shutdown).await }))
     }
 
+    /// Queues again the runs this process holds (at shutdown).
+    pub async fn release(&self) -> Result<u64, StoreError> {
+        self.store.release_claims(&self.lease.worker).await
+    }
+
+    async fn requeue_expired(&self) -> Result<(), StoreError> {
+        let requeued = self.store.requeue_expired().await?;
+        if requeued > 0 {
+            tracing::info!(requeued, "runs whose lease expired are queued again");
+        }
+        Ok(())
+    }
+
     async fn claim_loop(self, mut shutdown: watch::Receiver<bool>) {
         let slots = Arc::new(Semaphore::new(self.workers));
+        let mut last_requeue = Instant::now();
         loop {
             let Ok(slot) = slots.clone().acquire_owned().await else {
                 return;
@@ -93,7 +115,13 @@ impl Jobs {
                 if *shutdown.borrow() {
                     return;
                 }
-                match self.claim_next().await {
+                if last_requeue.elapsed() >= self.lease.duration / 2 {
+                    last_requeue = Instant::now();
+                    if let Err(e) = self.requeue_expired().await {
+                        tracing::error!(error = %e, "cannot queue expired runs again");
+                    }
+                }
+                match self.store.claim_next_run(&self.lease).await {
                     Ok(Some(id)) => break id,
                     Ok(None) => {}
                     Err(e) => tracing::error!(error = %e, "cannot read the run queue"),
@@ -108,26 +136,22 @@ impl Jobs {
             tokio::spawn(async move {
                 let started = Instant::now();
                 tracing::info!(run = %claimed, "run started");
-                let outcome = execute_run(&jobs.store, &claimed, jobs.limits, &jobs.fatigue_lock).await;
+                let outcome = execute_run(&jobs.store, &claimed, jobs.limits, &jobs.lease).await;
                 let seconds = started.elapsed().as_secs_f64();
-                jobs.metrics.record_run(seconds, outcome.is_ok());
                 match outcome {
-                    Ok(()) => tracing::info!(run = %claimed, seconds, "run done"),
-                    Err(reason) => tracing::warn!(run = %claimed, seconds, %reason, "run failed"),
+                    RunOutcome::Done => {
+                        jobs.metrics.record_run(seconds, true);
+                        tracing::info!(run = %claimed, seconds, "run done")
+                    }
+                    RunOutcome::Failed(reason) => {
+                        jobs.metrics.record_run(seconds, false);
+                        tracing::warn!(run = %claimed, seconds, %reason, "run failed")
+                    }
+                    RunOutcome::LeaseLost => tracing::warn!(run = %claimed, seconds, "run left to another worker"),
                 }
                 drop(slot);
                 jobs.notify.notify_one();
             });
         }
-    }
-
-    /// Claims the oldest queued run this process can take.
-    async fn claim_next(&self) -> Result<Option<String>, StoreError> {
-        for id in self.store.queued_runs(self.workers as i64 * 2).await? {
-            if self.store.claim_run(&id).await? {
-                return Ok(Some(id));
-            }
-        }
-        Ok(None)
     }
 }

@@ -36,6 +36,9 @@ pub struct ServeConfig {
     pub limits: UploadLimits,
     /// Seed the demo tenant, assets and a processed duty cycle.
     pub demo: bool,
+    /// Lease on each claimed run (renewed every third of it); a run whose
+    /// lease expired is queued again for any replica.
+    pub lease: Duration,
 }
 
 /// The router of the whole service on `state`.
@@ -95,7 +98,8 @@ pub fn app_state(store: Store, workers: usize, run_wall_time: Option<Duration>, 
 /// address and, with `demo`, the demo key.
 pub async fn serve(config: ServeConfig, ready: impl FnOnce(SocketAddr, Option<&str>)) -> anyhow::Result<()> {
     let store = Store::open(&config.database).await?;
-    let state = app_state(store.clone(), config.workers, config.run_wall_time, config.limits);
+    let mut state = app_state(store.clone(), config.workers, config.run_wall_time, config.limits);
+    state.jobs = state.jobs.with_lease(config.lease);
     let (stop_tx, stop_rx) = watch::channel(false);
     let pool = match config.workers {
         0 => None,
@@ -111,13 +115,18 @@ pub async fn serve(config: ServeConfig, ready: impl FnOnce(SocketAddr, Option<&s
         false => None,
     };
     ready(addr, demo_key.as_deref());
-    axum::serve(listener, router(state))
+    axum::serve(listener, router(state.clone()))
         .with_graceful_shutdown(shutdown_signal())
         .await?;
     tracing::info!("requests finished; stopping");
     let _ = stop_tx.send(true);
     if let Some(pool) = pool {
         let _ = tokio::time::timeout(Duration::from_secs(2), pool).await;
+        match state.jobs.release().await {
+            Ok(0) => {}
+            Ok(released) => tracing::info!(released, "runs in flight are queued again for another replica"),
+            Err(e) => tracing::error!(error = %e, "cannot release the runs in flight"),
+        }
     }
     store.close().await;
     Ok(())

@@ -2,9 +2,9 @@
 //! duty cycle in time order, and the damage after each duty cycle.
 
 use hydrotwin_core::fatigue::FatigueState;
-use sqlx::{AssertSqlSafe, Row};
+use sqlx::{AnyConnection, AssertSqlSafe, Row};
 
-use super::{Store, StoreError};
+use super::{Store, StoreError, now_ms};
 
 /// The fatigue of one hot spot of an asset.
 #[derive(Clone, Debug, PartialEq)]
@@ -33,116 +33,151 @@ pub struct DamagePoint {
 
 impl Store {
     pub async fn fatigue_rows(&self, asset: &str) -> Result<Vec<FatigueRow>, StoreError> {
-        let rows = sqlx::query(
-            "SELECT hot_spot, curve, state, last_start_s, damage, cycles FROM fatigue_states WHERE asset_id = $1 \
-             ORDER BY hot_spot",
-        )
-        .bind(asset)
-        .fetch_all(&self.pool)
-        .await?;
-        rows.iter()
-            .map(|r| {
-                let text: String = r.get(2);
-                Ok(FatigueRow {
-                    hot_spot: r.get(0),
-                    curve: r.get(1),
-                    state: serde_json::from_str(&text).map_err(|e| StoreError::corrupt("fatigue state", e))?,
-                    last_start_s: r.get(3),
-                    damage: r.get(4),
-                    cycles: r.get(5),
-                })
-            })
-            .collect()
-    }
-
-    /// Saves a hot spot's fatigue after a duty cycle and its damage point, in one transaction.
-    pub async fn save_fatigue(&self, asset: &str, row: &FatigueRow, point: &DamagePoint) -> Result<(), StoreError> {
-        let state = serde_json::to_string(&row.state).map_err(|e| StoreError::corrupt("fatigue state", e))?;
-        let mut tx = self.pool.begin().await?;
-        sqlx::query(
-            "INSERT INTO fatigue_states (asset_id, hot_spot, curve, state, last_start_s, damage, cycles) \
-             VALUES ($1, $2, $3, $4, $5, $6, $7) ON CONFLICT (asset_id, hot_spot) DO UPDATE SET \
-             curve = excluded.curve, state = excluded.state, last_start_s = excluded.last_start_s, \
-             damage = excluded.damage, cycles = excluded.cycles",
-        )
-        .bind(asset)
-        .bind(&row.hot_spot)
-        .bind(&row.curve)
-        .bind(state)
-        .bind(row.last_start_s)
-        .bind(row.damage)
-        .bind(row.cycles)
-        .execute(&mut *tx)
-        .await?;
-        sqlx::query(
-            "INSERT INTO damage_history (asset_id, hot_spot, run_id, start_s, operating_hours, damage_increment, \
-             damage) VALUES ($1, $2, $3, $4, $5, $6, $7) ON CONFLICT (asset_id, hot_spot, run_id) DO UPDATE SET \
-             start_s = excluded.start_s, operating_hours = excluded.operating_hours, \
-             damage_increment = excluded.damage_increment, damage = excluded.damage",
-        )
-        .bind(asset)
-        .bind(&point.hot_spot)
-        .bind(&point.run_id)
-        .bind(point.start_s)
-        .bind(point.operating_hours)
-        .bind(point.damage_increment)
-        .bind(point.damage)
-        .execute(&mut *tx)
-        .await?;
-        tx.commit().await?;
-        Ok(())
-    }
-
-    /// Forgets an asset's fatigue (before recounting its history).
-    pub async fn reset_fatigue(&self, asset: &str) -> Result<(), StoreError> {
-        let mut tx = self.pool.begin().await?;
-        for table in ["fatigue_states", "damage_history"] {
-            sqlx::query(AssertSqlSafe(format!("DELETE FROM {table} WHERE asset_id = $1")))
-                .bind(asset)
-                .execute(&mut *tx)
-                .await?;
-        }
-        tx.commit().await?;
-        Ok(())
+        fatigue_rows_in(&mut *self.pool.acquire().await?, asset).await
     }
 
     /// Damage points of an asset, in time order.
     pub async fn damage_history(&self, asset: &str) -> Result<Vec<DamagePoint>, StoreError> {
-        let rows = sqlx::query(
-            "SELECT hot_spot, run_id, start_s, operating_hours, damage_increment, damage FROM damage_history \
-             WHERE asset_id = $1 ORDER BY start_s, run_id, hot_spot",
-        )
-        .bind(asset)
-        .fetch_all(&self.pool)
-        .await?;
-        Ok(rows
-            .iter()
-            .map(|r| DamagePoint {
-                hot_spot: r.get(0),
-                run_id: r.get(1),
-                start_s: r.get(2),
-                operating_hours: r.get(3),
-                damage_increment: r.get(4),
-                damage: r.get(5),
-            })
-            .collect())
+        damage_history_in(&mut *self.pool.acquire().await?, asset).await
     }
+}
 
-    /// Finished runs of an asset (and `also`, a run being finished) in duty-cycle
-    /// time order: `(run id, start s, duration s)`.
-    pub async fn done_runs_in_time_order(
-        &self,
-        asset: &str,
-        also: Option<&str>,
-    ) -> Result<Vec<(String, f64, f64)>, StoreError> {
-        let rows = sqlx::query(
-            "SELECT r.id, d.start_s, d.duration_s FROM runs r JOIN duty_cycles d ON d.id = r.duty_cycle_id \
-             WHERE r.asset_id = $1 AND (r.status = 'done' OR r.id = $2) ORDER BY d.start_s, r.id",
-        )
-        .bind(asset)
-        .bind(also.unwrap_or(""))
-        .fetch_all(&self.pool)
-        .await?;
-        Ok(rows.iter().map(|r| (r.get(0), r.get(1), r.get(2))).collect())
+/// Starts counting an asset's fatigue in `conn`'s transaction: upserts the
+/// asset's `fatigue_counters` row first, which takes that row's lock on
+/// PostgreSQL and the database write lock on SQLite, both held until the
+/// transaction ends, so counts of one asset run one after another across
+/// every worker and replica (and each sees the one before it committed).
+pub async fn lock_asset_fatigue_in(
+    conn: &mut AnyConnection,
+    asset: &str,
+    worker: &str,
+    run: &str,
+) -> Result<(), StoreError> {
+    sqlx::query(
+        "INSERT INTO fatigue_counters (asset_id, counted_by, last_run_id, counted_ms) VALUES ($1, $2, $3, $4) \
+         ON CONFLICT (asset_id) DO UPDATE SET counted_by = excluded.counted_by, last_run_id = excluded.last_run_id, \
+         counted_ms = excluded.counted_ms",
+    )
+    .bind(asset)
+    .bind(worker)
+    .bind(run)
+    .bind(now_ms())
+    .execute(&mut *conn)
+    .await?;
+    Ok(())
+}
+
+pub async fn fatigue_rows_in(conn: &mut AnyConnection, asset: &str) -> Result<Vec<FatigueRow>, StoreError> {
+    let rows = sqlx::query(
+        "SELECT hot_spot, curve, state, last_start_s, damage, cycles FROM fatigue_states WHERE asset_id = $1 \
+         ORDER BY hot_spot",
+    )
+    .bind(asset)
+    .fetch_all(&mut *conn)
+    .await?;
+    rows.iter()
+        .map(|r| {
+            let text: String = r.get(2);
+            Ok(FatigueRow {
+                hot_spot: r.get(0),
+                curve: r.get(1),
+                state: serde_json::from_str(&text).map_err(|e| StoreError::corrupt("fatigue state", e))?,
+                last_start_s: r.get(3),
+                damage: r.get(4),
+                cycles: r.get(5),
+            })
+        })
+        .collect()
+}
+
+/// Saves a hot spot's fatigue after a duty cycle and its damage point, in `conn` (the counting transaction).
+pub async fn save_fatigue_in(
+    conn: &mut AnyConnection,
+    asset: &str,
+    row: &FatigueRow,
+    point: &DamagePoint,
+) -> Result<(), StoreError> {
+    let state = serde_json::to_string(&row.state).map_err(|e| StoreError::corrupt("fatigue state", e))?;
+    sqlx::query(
+        "INSERT INTO fatigue_states (asset_id, hot_spot, curve, state, last_start_s, damage, cycles) \
+         VALUES ($1, $2, $3, $4, $5, $6, $7) ON CONFLICT (asset_id, hot_spot) DO UPDATE SET \
+         curve = excluded.curve, state = excluded.state, last_start_s = excluded.last_start_s, \
+         damage = excluded.damage, cycles = excluded.cycles",
+    )
+    .bind(asset)
+    .bind(&row.hot_spot)
+    .bind(&row.curve)
+    .bind(state)
+    .bind(row.last_start_s)
+    .bind(row.damage)
+    .bind(row.cycles)
+    .execute(&mut *conn)
+    .await?;
+    sqlx::query(
+        "INSERT INTO damage_history (asset_id, hot_spot, run_id, start_s, operating_hours, damage_increment, \
+         damage) VALUES ($1, $2, $3, $4, $5, $6, $7) ON CONFLICT (asset_id, hot_spot, run_id) DO UPDATE SET \
+         start_s = excluded.start_s, operating_hours = excluded.operating_hours, \
+         damage_increment = excluded.damage_increment, damage = excluded.damage",
+    )
+    .bind(asset)
+    .bind(&point.hot_spot)
+    .bind(&point.run_id)
+    .bind(point.start_s)
+    .bind(point.operating_hours)
+    .bind(point.damage_increment)
+    .bind(point.damage)
+    .execute(&mut *conn)
+    .await?;
+    Ok(())
+}
+
+/// Forgets an asset's fatigue (before recounting its history).
+pub async fn reset_fatigue_in(conn: &mut AnyConnection, asset: &str) -> Result<(), StoreError> {
+    for table in ["fatigue_states", "damage_history"] {
+        sqlx::query(AssertSqlSafe(format!("DELETE FROM {table} WHERE asset_id = $1")))
+            .bind(asset)
+            .execute(&mut *conn)
+            .await?;
     }
+    Ok(())
+}
+
+/// Damage points of an asset, in time order.
+pub async fn damage_history_in(conn: &mut AnyConnection, asset: &str) -> Result<Vec<DamagePoint>, StoreError> {
+    let rows = sqlx::query(
+        "SELECT hot_spot, run_id, start_s, operating_hours, damage_increment, damage FROM damage_history \
+         WHERE asset_id = $1 ORDER BY start_s, run_id, hot_spot",
+    )
+    .bind(asset)
+    .fetch_all(&mut *conn)
+    .await?;
+    Ok(rows
+        .iter()
+        .map(|r| DamagePoint {
+            hot_spot: r.get(0),
+            run_id: r.get(1),
+            start_s: r.get(2),
+            operating_hours: r.get(3),
+            damage_increment: r.get(4),
+            damage: r.get(5),
+        })
+        .collect())
+}
+
+/// Finished runs of an asset (and `also`, a run being finished) in duty-cycle
+/// time order: `(run id, start s, duration s)`.
+pub async fn done_runs_in_time_order_in(
+    conn: &mut AnyConnection,
+    asset: &str,
+    also: Option<&str>,
+) -> Result<Vec<(String, f64, f64)>, StoreError> {
+    let rows = sqlx::query(
+        "SELECT r.id, d.start_s, d.duration_s FROM runs r JOIN duty_cycles d ON d.id = r.duty_cycle_id \
+         WHERE r.asset_id = $1 AND (r.status = 'done' OR r.id = $2) ORDER BY d.start_s, r.id",
+    )
+    .bind(asset)
+    .bind(also.unwrap_or(""))
+    .fetch_all(&mut *conn)
+    .await?;
+    Ok(rows.iter().map(|r| (r.get(0), r.get(1), r.get(2))).collect())
 }

@@ -7,18 +7,32 @@ use sqlx::Row;
 use super::{Backend, Store, StoreError, now_ms};
 
 /// `(version, name, SQL)` of every SQLite migration.
-const SQLITE: &[(i64, &str, &str)] = &[(
-    1,
-    "initial",
-    include_str!("../../../migrations/sqlite/0001_initial.sql"),
-)];
+const SQLITE: &[(i64, &str, &str)] = &[
+    (
+        1,
+        "initial",
+        include_str!("../../../migrations/sqlite/0001_initial.sql"),
+    ),
+    (
+        3,
+        "leases_and_fatigue_counters",
+        include_str!("../../../migrations/sqlite/0003_leases_and_fatigue_counters.sql"),
+    ),
+];
 
 /// `(version, name, SQL)` of every PostgreSQL migration.
-const POSTGRES: &[(i64, &str, &str)] = &[(
-    1,
-    "initial",
-    include_str!("../../../migrations/postgres/0001_initial.sql"),
-)];
+const POSTGRES: &[(i64, &str, &str)] = &[
+    (
+        1,
+        "initial",
+        include_str!("../../../migrations/postgres/0001_initial.sql"),
+    ),
+    (
+        3,
+        "leases_and_fatigue_counters",
+        include_str!("../../../migrations/postgres/0003_leases_and_fatigue_counters.sql"),
+    ),
+];
 
 /// Applies the migrations the database has not seen, all in one transaction
 /// (on PostgreSQL under an advisory lock, so replicas starting together

@@ -9,6 +9,7 @@ mod duty_cycles;
 mod error;
 mod fatigue;
 mod ids;
+mod leases;
 mod machines;
 mod migrations;
 mod runs;
@@ -23,8 +24,12 @@ use sqlx::{AnyPool, ConnectOptions};
 pub use assets::{Asset, NewAsset};
 pub use duty_cycles::{DutyCycleRecord, NewDutyCycle, StoredChannels};
 pub use error::StoreError;
-pub use fatigue::{DamagePoint, FatigueRow};
+pub use fatigue::{
+    DamagePoint, FatigueRow, damage_history_in, done_runs_in_time_order_in, fatigue_rows_in, lock_asset_fatigue_in,
+    reset_fatigue_in, save_fatigue_in,
+};
 pub use ids::{new_id, new_key, now_ms, sha256_hex};
+pub use leases::{Lease, finish_run_in, renew_lease_in};
 pub use machines::StoredMachine;
 pub use runs::{Run, RunStatus};
 pub use series::{CHUNK_SAMPLES, decode_f64, encode_f64};
@@ -43,6 +48,10 @@ pub struct Store {
     pool: AnyPool,
     backend: Backend,
 }
+
+/// How long a SQLite connection waits for another writer (of this or another
+/// process) to commit before its write fails.
+const SQLITE_BUSY_TIMEOUT: &str = "PRAGMA busy_timeout = 60000";
 
 /// The default database: `hydrotwin.db` in the working directory.
 pub const DEFAULT_DATABASE: &str = "sqlite://hydrotwin.db";
@@ -70,6 +79,15 @@ impl Store {
         };
         let pool = AnyPoolOptions::new()
             .max_connections(max)
+            .after_connect(move |conn, _| {
+                Box::pin(async move {
+                    if backend == Backend::Sqlite {
+                        // writers of other processes on the same file wait their turn
+                        sqlx::raw_sql(SQLITE_BUSY_TIMEOUT).execute(&mut *conn).await?;
+                    }
+                    Ok(())
+                })
+            })
             .connect_with(options)
             .await
             .map_err(|e| StoreError::Open(format!("{url}: {e}")))?;

@@ -1,11 +1,10 @@
-//! Runs (jobs): queued -> running -> done | failed. A worker claims a run with
-//! one `UPDATE ... WHERE status = 'queued'`, so one run is started by one
-//! worker only, also when several service replicas share the database.
+//! Runs (jobs): queued -> running -> done | failed. Claiming, leases and the
+//! transitions out of `running` are in `leases.rs`.
 
 use sqlx::any::AnyRow;
 use sqlx::{AssertSqlSafe, Row};
 
-use super::{Store, StoreError, now_ms};
+use super::{Store, StoreError};
 
 /// Where a run is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, utoipa::ToSchema)]
@@ -101,15 +100,6 @@ impl Store {
         rows.iter().map(run).collect()
     }
 
-    /// Runs after a restart: every run left `running` by a process that died is
-    /// queued again (single-writer deployments; returns how many).
-    pub async fn requeue_interrupted(&self) -> Result<u64, StoreError> {
-        let done = sqlx::query("UPDATE runs SET status = 'queued', progress = 0 WHERE status = 'running'")
-            .execute(&self.pool)
-            .await?;
-        Ok(done.rows_affected())
-    }
-
     /// The oldest queued run ids (at most `limit`).
     pub async fn queued_runs(&self, limit: i64) -> Result<Vec<String>, StoreError> {
         let rows = sqlx::query("SELECT id FROM runs WHERE status = 'queued' ORDER BY created_ms, id LIMIT $1")
@@ -128,63 +118,5 @@ impl Store {
         .fetch_one(&self.pool)
         .await?;
         Ok((row.get(0), row.get(1)))
-    }
-
-    /// Claims a queued run for this worker; false when another took it first.
-    pub async fn claim_run(&self, id: &str) -> Result<bool, StoreError> {
-        let done = sqlx::query(
-            "UPDATE runs SET status = 'running', attempts = attempts + 1, started_ms = $1 \
-             WHERE id = $2 AND status = 'queued'",
-        )
-        .bind(now_ms())
-        .bind(id)
-        .execute(&self.pool)
-        .await?;
-        Ok(done.rows_affected() == 1)
-    }
-
-    pub async fn set_progress(&self, id: &str, progress: f64) -> Result<(), StoreError> {
-        sqlx::query("UPDATE runs SET progress = $1 WHERE id = $2 AND status = 'running'")
-            .bind(progress)
-            .bind(id)
-            .execute(&self.pool)
-            .await?;
-        Ok(())
-    }
-
-    /// Marks a running run done with its summary.
-    pub async fn finish_run(&self, id: &str, summary: &str) -> Result<(), StoreError> {
-        sqlx::query(
-            "UPDATE runs SET status = 'done', progress = 1, summary = $1, reason = NULL, finished_ms = $2 WHERE id = $3",
-        )
-        .bind(summary)
-        .bind(now_ms())
-        .bind(id)
-        .execute(&self.pool)
-        .await?;
-        Ok(())
-    }
-
-    /// Marks a run failed with the reason.
-    pub async fn fail_run(&self, id: &str, reason: &str) -> Result<(), StoreError> {
-        sqlx::query("UPDATE runs SET status = 'failed', reason = $1, finished_ms = $2 WHERE id = $3")
-            .bind(reason)
-            .bind(now_ms())
-            .bind(id)
-            .execute(&self.pool)
-            .await?;
-        Ok(())
-    }
-}
-
-impl Store {
-    /// Saves the summary of a run still running (before its fatigue is counted).
-    pub async fn set_summary(&self, id: &str, summary: &str) -> Result<(), StoreError> {
-        sqlx::query("UPDATE runs SET summary = $1 WHERE id = $2")
-            .bind(summary)
-            .bind(id)
-            .execute(&self.pool)
-            .await?;
-        Ok(())
     }
 }

@@ -3,6 +3,9 @@
 
 use sqlx::Row;
 
+use sqlx::AnyConnection;
+
+use super::leases::{Lease, renew_lease_in};
 use super::{Store, StoreError};
 
 /// Samples per stored chunk (64 KiB).
@@ -30,22 +33,36 @@ impl Store {
     /// Stores a series of a run (replacing one of that name).
     pub async fn put_series(&self, run: &str, name: &str, values: &[f64]) -> Result<(), StoreError> {
         let mut tx = self.pool.begin().await?;
-        sqlx::query("DELETE FROM series_chunks WHERE run_id = $1 AND series = $2")
-            .bind(run)
-            .bind(name)
-            .execute(&mut *tx)
-            .await?;
-        for (k, chunk) in values.chunks(CHUNK_SAMPLES).enumerate() {
-            sqlx::query("INSERT INTO series_chunks (run_id, series, chunk, data) VALUES ($1, $2, $3, $4)")
-                .bind(run)
-                .bind(name)
-                .bind(k as i64)
-                .bind(encode_f64(chunk))
-                .execute(&mut *tx)
-                .await?;
-        }
+        put_series_in(&mut tx, run, name, values).await?;
         tx.commit().await?;
         Ok(())
+    }
+
+    /// Stores the series and the (JSON) summary of a run `lease` holds, all in
+    /// one transaction that first renews the lease; false (and nothing
+    /// stored) when the lease no longer holds the run.
+    pub async fn put_run_output(
+        &self,
+        run: &str,
+        lease: &Lease,
+        series: &[(String, &[f64])],
+        summary: &str,
+    ) -> Result<bool, StoreError> {
+        let mut tx = self.pool.begin().await?;
+        if !renew_lease_in(&mut tx, run, lease).await? {
+            tx.rollback().await?;
+            return Ok(false);
+        }
+        for (name, values) in series {
+            put_series_in(&mut tx, run, name, values).await?;
+        }
+        sqlx::query("UPDATE runs SET summary = $1 WHERE id = $2")
+            .bind(summary)
+            .bind(run)
+            .execute(&mut *tx)
+            .await?;
+        tx.commit().await?;
+        Ok(true)
     }
 
     /// A stored series of a run (`None` when there is none of that name).
@@ -74,4 +91,22 @@ impl Store {
             .await?;
         Ok(rows.iter().map(|r| r.get(0)).collect())
     }
+}
+
+async fn put_series_in(conn: &mut AnyConnection, run: &str, name: &str, values: &[f64]) -> Result<(), StoreError> {
+    sqlx::query("DELETE FROM series_chunks WHERE run_id = $1 AND series = $2")
+        .bind(run)
+        .bind(name)
+        .execute(&mut *conn)
+        .await?;
+    for (k, chunk) in values.chunks(CHUNK_SAMPLES).enumerate() {
+        sqlx::query("INSERT INTO series_chunks (run_id, series, chunk, data) VALUES ($1, $2, $3, $4)")
+            .bind(run)
+            .bind(name)
+            .bind(k as i64)
+            .bind(encode_f64(chunk))
+            .execute(&mut *conn)
+            .await?;
+    }
+    Ok(())
 }

@@ -15,9 +15,25 @@ async fn stores() -> Vec<(Store, Option<tempdir::TempDir>)> {
         Some(dir),
     )];
     if let Ok(url) = std::env::var("HYDROTWIN_TEST_POSTGRES_URL") {
-        out.push((Store::open(&url).await.unwrap(), None));
+        out.push((Store::open(&fresh_postgres_database(&url).await).await.unwrap(), None));
     }
     out
+}
+
+/// A new, empty database on the PostgreSQL server of `url` (so that tests
+/// running in parallel do not see each other's runs); its URL.
+async fn fresh_postgres_database(url: &str) -> String {
+    use sqlx::Connection;
+    sqlx::any::install_default_drivers();
+    let (server, _) = url.rsplit_once('/').expect("a database URL ends in /NAME");
+    let name = format!("hydrotwin_store_{}", new_id());
+    let mut admin = sqlx::AnyConnection::connect(url).await.unwrap();
+    sqlx::raw_sql(sqlx::AssertSqlSafe(format!("CREATE DATABASE {name}")))
+        .execute(&mut admin)
+        .await
+        .unwrap();
+    admin.close().await.unwrap();
+    format!("{server}/{name}")
 }
 
 mod tempdir {
@@ -142,25 +158,138 @@ async fn idempotent_upload_and_single_claim() {
         let claims = futures_claims(&store, &first).await;
         assert_eq!(claims, 1);
         assert_eq!(store.run_by_id(&first).await.unwrap().unwrap().attempts, 1);
-        // a process death while running: the run is queued again and claimable once more
-        assert!(store.requeue_interrupted().await.unwrap() >= 1);
-        assert!(store.claim_run(&first).await.unwrap());
-        assert!(!store.claim_run(&first).await.unwrap());
     }
 }
 
-/// Eight concurrent claims of one run: exactly one succeeds.
+/// Eight concurrent claims of one run by eight workers: exactly one succeeds.
 async fn futures_claims(store: &Store, run: &str) -> usize {
     let mut handles = Vec::new();
     for _ in 0..8 {
         let (s, r) = (store.clone(), run.to_string());
-        handles.push(tokio::spawn(async move { s.claim_run(&r).await.unwrap() }));
+        let lease = Lease::for_this_process(std::time::Duration::from_secs(30));
+        handles.push(tokio::spawn(async move { s.claim_run(&r, &lease).await.unwrap() }));
     }
     let mut n = 0;
     for h in handles {
         n += usize::from(h.await.unwrap());
     }
     n
+}
+
+/// Lease life cycle: a run claimed by a worker that stops renewing is queued
+/// again once its lease has expired and taken by another worker; the first
+/// worker can then neither store output, nor finish, fail or report progress
+/// on it, while the new holder can. A live lease is never requeued.
+#[tokio::test]
+async fn expired_lease_is_requeued_and_its_old_holder_is_locked_out() {
+    use std::time::Duration;
+    for (store, _dir) in stores().await {
+        let tenant = store.ensure_tenant(&format!("t-{}", new_id())).await.unwrap();
+        let a = asset(&store, &tenant.id).await;
+        let (run, _) = store
+            .accept_duty_cycle(&NewDutyCycle {
+                tenant: &tenant.id,
+                asset: &a.id,
+                start_s: 1.7e9,
+                duty: &duty(),
+                idempotency_key: None,
+            })
+            .await
+            .unwrap();
+        let stalled = Lease::for_this_process(Duration::from_millis(50));
+        let live = Lease::for_this_process(Duration::from_secs(60));
+        assert_ne!(stalled.worker, live.worker);
+        // the oldest queued run of this asset is ours (other tests' runs may be queued too)
+        assert!(store.claim_run(&run, &stalled).await.unwrap());
+        assert_eq!(
+            store.run_lease(&run).await.unwrap().unwrap().0.as_deref(),
+            Some(&*stalled.worker)
+        );
+        assert!(
+            !store.claim_run(&run, &live).await.unwrap(),
+            "a held run is not claimable"
+        );
+        tokio::time::sleep(Duration::from_millis(120)).await;
+        assert!(store.requeue_expired().await.unwrap() >= 1);
+        let queued = store.run_by_id(&run).await.unwrap().unwrap();
+        assert_eq!((queued.status, queued.attempts), (RunStatus::Queued, 1));
+        assert!(store.claim_run(&run, &live).await.unwrap());
+        store.requeue_expired().await.unwrap();
+        assert_eq!(
+            store.run_by_id(&run).await.unwrap().unwrap().status,
+            RunStatus::Running,
+            "live lease kept"
+        );
+
+        let values = [1.0, 2.0];
+        let series = [("hs:x".to_string(), &values[..])];
+        assert!(!store.put_run_output(&run, &stalled, &series, "{}").await.unwrap());
+        assert_eq!(store.series(&run, "hs:x").await.unwrap(), None);
+        assert!(!store.renew_lease(&run, &stalled).await.unwrap());
+        assert!(!store.fail_run(&run, &stalled.worker, "late").await.unwrap());
+        store.set_progress(&run, &stalled.worker, 0.5).await.unwrap();
+        let mut conn = store.pool().acquire().await.unwrap();
+        assert!(!finish_run_in(&mut conn, &run, &stalled.worker, "{}").await.unwrap());
+        let still = store.run_by_id(&run).await.unwrap().unwrap();
+        assert_eq!((still.status, still.progress), (RunStatus::Running, 0.0));
+
+        assert!(store.renew_lease(&run, &live).await.unwrap());
+        assert!(store.put_run_output(&run, &live, &series, "{}").await.unwrap());
+        assert!(finish_run_in(&mut conn, &run, &live.worker, "{}").await.unwrap());
+        let done = store.run_by_id(&run).await.unwrap().unwrap();
+        assert_eq!((done.status, done.attempts), (RunStatus::Done, 2));
+        assert_eq!(store.series(&run, "hs:x").await.unwrap(), Some(values.to_vec()));
+        // a finished run is not queued again, and its lease cannot be renewed
+        assert!(!store.renew_lease(&run, &live).await.unwrap());
+        store.requeue_expired().await.unwrap();
+        assert_eq!(store.run_by_id(&run).await.unwrap().unwrap().status, RunStatus::Done);
+    }
+}
+
+/// Claiming the next run: N concurrent claimers over N queued runs each get a
+/// different run (`FOR UPDATE SKIP LOCKED` / the atomic SQLite update), and
+/// release queues a worker's runs again.
+#[tokio::test]
+async fn concurrent_claim_next_hands_out_each_run_once() {
+    use std::collections::BTreeSet;
+    use std::time::Duration;
+    for (store, _dir) in stores().await {
+        let tenant = store.ensure_tenant(&format!("t-{}", new_id())).await.unwrap();
+        let a = asset(&store, &tenant.id).await;
+        let mut runs = BTreeSet::new();
+        for k in 0..6 {
+            let (run, _) = store
+                .accept_duty_cycle(&NewDutyCycle {
+                    tenant: &tenant.id,
+                    asset: &a.id,
+                    start_s: 1.7e9 + k as f64,
+                    duty: &duty(),
+                    idempotency_key: None,
+                })
+                .await
+                .unwrap();
+            runs.insert(run);
+        }
+        let lease = Lease::for_this_process(Duration::from_secs(60));
+        let mut handles = Vec::new();
+        for _ in 0..12 {
+            let (s, l) = (store.clone(), lease.clone());
+            handles.push(tokio::spawn(async move { s.claim_next_run(&l).await.unwrap() }));
+        }
+        let mut claimed = Vec::new();
+        for h in handles {
+            claimed.extend(h.await.unwrap());
+        }
+        let distinct: BTreeSet<String> = claimed.iter().cloned().collect();
+        assert_eq!(distinct.len(), claimed.len(), "a run was claimed twice: {claimed:?}");
+        // other tests' queued runs may be claimed too; all of ours are
+        assert!(runs.is_subset(&distinct), "{runs:?} not all in {distinct:?}");
+        assert!(store.release_claims(&lease.worker).await.unwrap() >= runs.len() as u64);
+        for run in &runs {
+            let r = store.run_by_id(run).await.unwrap().unwrap();
+            assert_eq!((r.status, r.attempts), (RunStatus::Queued, 1));
+        }
+    }
 }
 
 /// Another tenant sees neither the asset nor the run.

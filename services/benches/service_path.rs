@@ -1,0 +1,263 @@
+//! Service benchmarks against a real `hydrotwin serve` process on loopback
+//! (SQLite file, default workers = CPU count), timed from this client:
+//!
+//! a) whole path: the 60 s cmm-lift duty cycle at 100 Hz
+//!    (tests/data/cmm-lift-duty-60s.csv) posted over HTTP -> run done -> the
+//!    asset's life read back with every hot spot counted; median wall time,
+//!    the share the simulation took (the run summary's `wall_time_s`), and
+//!    the ratio to the baseline measured in the same run: `core::twin::run`
+//!    of the same duty cycle in this process, without the service.
+//! b) 50 concurrent uploads (recorded cmm-lift duty cycle 1) from 50 client
+//!    threads: every one accepted (202); accept latency median and p99, and
+//!    the time from the first request until all 50 runs are done.
+//!
+//! `HYDROTWIN_BENCH_SAMPLES` sets the samples of a) and of the baseline
+//! (default 3). Run: `cargo bench -p hydrotwin-service --bench service_path`.
+
+use std::io::{BufRead, BufReader};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::sync::{Arc, Barrier};
+use std::time::{Duration, Instant};
+
+use hydrotwin_core::machine::builtin;
+use hydrotwin_core::twin::{self, RunOptions};
+use hydrotwin_service::telemetry::{DutyCycleFile, read_table};
+use serde_json::{Value, json};
+
+const BIN: &str = env!("CARGO_BIN_EXE_hydrotwin");
+const CONCURRENT_UPLOADS: usize = 50;
+
+fn data(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/data").join(name)
+}
+
+/// A running `hydrotwin serve` on a temporary SQLite file, killed on drop.
+struct Server {
+    child: Child,
+    base: String,
+    dir: PathBuf,
+    database: String,
+}
+
+impl Server {
+    fn start() -> Server {
+        let dir = std::env::temp_dir().join(format!("hydrotwin-bench-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let database = format!("sqlite://{}", dir.join("bench.db").display());
+        let mut child = Command::new(BIN)
+            .args(["serve", "--addr", "127.0.0.1:0", "--database", &database])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("hydrotwin serve starts");
+        let mut line = String::new();
+        BufReader::new(child.stdout.take().unwrap())
+            .read_line(&mut line)
+            .unwrap();
+        let base = line
+            .trim()
+            .strip_prefix("listening on ")
+            .unwrap_or_else(|| panic!("unexpected first line {line:?}"))
+            .to_string();
+        Server {
+            child,
+            base,
+            dir,
+            database,
+        }
+    }
+}
+
+impl Drop for Server {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+        let _ = std::fs::remove_dir_all(&self.dir);
+    }
+}
+
+fn agent() -> ureq::Agent {
+    ureq::Agent::new_with_config(ureq::config::Config::builder().http_status_as_error(false).build())
+}
+
+fn request(agent: &ureq::Agent, method: &str, url: &str, key: &str, body: Option<(&str, &[u8])>) -> (u16, Value) {
+    let auth = format!("Bearer {key}");
+    let response = match body {
+        None => agent.get(url).header("Authorization", &auth).call(),
+        Some((content_type, bytes)) => agent
+            .post(url)
+            .header("Authorization", &auth)
+            .header("Content-Type", content_type)
+            .send(bytes),
+    }
+    .unwrap_or_else(|e| panic!("{method} {url}: {e}"));
+    let status = response.status().as_u16();
+    let text = response.into_body().read_to_string().unwrap();
+    (status, serde_json::from_str(&text).unwrap_or(Value::String(text)))
+}
+
+fn create_asset(agent: &ureq::Agent, server: &Server, key: &str) -> String {
+    let body = serde_json::to_vec(
+        &json!({"machine": "cmm-lift", "serial": "SN-B", "commissioned": "2025-03-01", "hours_per_day": 10.0}),
+    )
+    .unwrap();
+    let (status, asset) = request(
+        agent,
+        "POST",
+        &format!("{}/api/v1/assets", server.base),
+        key,
+        Some(("application/json", &body)),
+    );
+    assert_eq!(status, 201, "{asset}");
+    asset["id"].as_str().unwrap().to_string()
+}
+
+/// Polls a run until done; its view.
+fn wait_done(agent: &ureq::Agent, server: &Server, key: &str, run: &str) -> Value {
+    loop {
+        let (status, view) = request(agent, "GET", &format!("{}/api/v1/runs/{run}", server.base), key, None);
+        assert_eq!(status, 200, "{view}");
+        match view["status"].as_str().unwrap() {
+            "done" => return view,
+            "failed" => panic!("run {run} failed: {view}"),
+            _ => std::thread::sleep(Duration::from_millis(10)),
+        }
+    }
+}
+
+fn median(values: &mut [f64]) -> f64 {
+    values.sort_by(f64::total_cmp);
+    let n = values.len();
+    if n % 2 == 1 {
+        values[n / 2]
+    } else {
+        0.5 * (values[n / 2 - 1] + values[n / 2])
+    }
+}
+
+/// The value below which `q` of the sorted values lie (nearest rank).
+fn quantile(sorted: &[f64], q: f64) -> f64 {
+    let rank = ((q * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len());
+    sorted[rank - 1]
+}
+
+fn main() {
+    let samples: usize = std::env::var("HYDROTWIN_BENCH_SAMPLES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(3)
+        .max(1);
+    let long = std::fs::read(data("cmm-lift-duty-60s.csv")).unwrap();
+    let short = std::fs::read(data("cmm-lift-duty-1.csv")).unwrap();
+
+    // baseline: the core alone on the same duty cycle
+    let duty = DutyCycleFile::from_table(read_table(&long[..], "bench").unwrap())
+        .unwrap()
+        .duty;
+    let mut core_s: Vec<f64> = (0..samples)
+        .map(|_| {
+            let mut m = builtin::find("cmm-lift").unwrap().build().unwrap();
+            let t = Instant::now();
+            let out = twin::run(&mut m, Some(&duty), &RunOptions::default(), &mut |_| {}).unwrap();
+            assert!(!out.hot_spots.is_empty());
+            t.elapsed().as_secs_f64()
+        })
+        .collect();
+    let core_median = median(&mut core_s);
+
+    let server = Server::start();
+    let out = Command::new(BIN)
+        .args(["keys", "create", "--tenant", "bench", "--database", &server.database])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let key = String::from_utf8(out.stdout).unwrap().trim().to_string();
+    let agent = agent();
+
+    // a) the whole path, one fresh asset per sample
+    let mut path_s = Vec::new();
+    let mut simulate_s = Vec::new();
+    for _ in 0..samples {
+        let asset = create_asset(&agent, &server, &key);
+        let t = Instant::now();
+        let (status, accepted) = request(
+            &agent,
+            "POST",
+            &format!("{}/api/v1/assets/{asset}/duty-cycles", server.base),
+            &key,
+            Some(("text/csv", &long)),
+        );
+        assert_eq!(status, 202, "{accepted}");
+        let view = wait_done(&agent, &server, &key, accepted["run_id"].as_str().unwrap());
+        let (status, life) = request(
+            &agent,
+            "GET",
+            &format!("{}/api/v1/assets/{asset}/life", server.base),
+            &key,
+            None,
+        );
+        path_s.push(t.elapsed().as_secs_f64());
+        assert_eq!(status, 200, "{life}");
+        let hot_spots = life["hot_spots"].as_array().unwrap();
+        assert!(!hot_spots.is_empty() && hot_spots.iter().all(|h| h["damage"].as_f64().unwrap() > 0.0));
+        simulate_s.push(view["summary"]["wall_time_s"].as_f64().unwrap());
+    }
+    let path_median = median(&mut path_s);
+    let simulate_median = median(&mut simulate_s);
+    println!("a) 60 s cmm-lift duty cycle at 100 Hz, {samples} samples (medians):");
+    println!("   core twin::run alone (baseline)        {core_median:8.3} s");
+    println!(
+        "   HTTP upload -> run done -> life         {path_median:8.3} s  ({:.3} x baseline)",
+        path_median / core_median
+    );
+    println!(
+        "   of which simulation in the service      {simulate_median:8.3} s  ({:.1} % of the path)",
+        100.0 * simulate_median / path_median
+    );
+
+    // b) 50 concurrent uploads, 10 per asset
+    let assets: Vec<String> = (0..CONCURRENT_UPLOADS / 10)
+        .map(|_| create_asset(&agent, &server, &key))
+        .collect();
+    let start = Arc::new(Barrier::new(CONCURRENT_UPLOADS + 1));
+    let threads: Vec<_> = (0..CONCURRENT_UPLOADS)
+        .map(|i| {
+            let (start, body) = (start.clone(), short.clone());
+            let url = format!("{}/api/v1/assets/{}/duty-cycles", server.base, assets[i % assets.len()]);
+            let key = key.clone();
+            std::thread::spawn(move || {
+                let agent = agent();
+                start.wait();
+                let t = Instant::now();
+                let (status, accepted) = request(&agent, "POST", &url, &key, Some(("text/csv", &body)));
+                (t.elapsed().as_secs_f64(), status, accepted)
+            })
+        })
+        .collect();
+    start.wait();
+    let t0 = Instant::now();
+    let mut latencies = Vec::new();
+    let mut runs = Vec::new();
+    for th in threads {
+        let (seconds, status, accepted) = th.join().unwrap();
+        assert_eq!(status, 202, "{accepted}");
+        latencies.push(seconds);
+        runs.push(accepted["run_id"].as_str().unwrap().to_string());
+    }
+    for run in &runs {
+        wait_done(&agent, &server, &key, run);
+    }
+    let all_done = t0.elapsed().as_secs_f64();
+    latencies.sort_by(f64::total_cmp);
+    println!("b) {CONCURRENT_UPLOADS} concurrent uploads of cmm-lift-duty-1.csv (1.5 s at 100 Hz):");
+    println!("   all accepted (202), no errors");
+    println!(
+        "   accept latency median {:.1} ms, p99 {:.1} ms, max {:.1} ms",
+        1e3 * median(&mut latencies.clone()),
+        1e3 * quantile(&latencies, 0.99),
+        1e3 * latencies[latencies.len() - 1]
+    );
+    println!("   all {CONCURRENT_UPLOADS} runs done {all_done:.2} s after the first request");
+}

@@ -1,0 +1,199 @@
+//! Two worker pools (two stores, each its own connection pool, like two
+//! service replicas) on one database process the same queue of uploads: on
+//! a SQLite file and, when `HYDROTWIN_TEST_POSTGRES_URL` is set, on a fresh
+//! PostgreSQL database. Every run must be done exactly once (one attempt, one
+//! damage point per hot spot), and each hot spot's damage must equal one
+//! `core::fatigue` count over the asset's whole history concatenated in
+//! duty-cycle time order, although the uploads arrive out of order and the
+//! two pools count the asset's runs concurrently.
+
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use hydrotwin_core::fatigue::{DamageModel, FatigueAccumulator, catalogue};
+use hydrotwin_core::machine::builtin;
+use hydrotwin_core::twin::{self, DutyCycle, RunOptions, RunOutput};
+use hydrotwin_service::jobs::{HYSTERESIS_MPA, Jobs, Metrics, RunLimits};
+use hydrotwin_service::store::{NewAsset, NewDutyCycle, RunStatus, Store, new_id};
+use hydrotwin_service::telemetry::{DutyCycleFile, read_table};
+use tokio::sync::watch;
+
+fn data(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/data").join(name)
+}
+
+fn duty(file: &Path) -> DutyCycle {
+    let table = read_table(std::fs::File::open(file).unwrap(), "recorded").unwrap();
+    DutyCycleFile::from_table(table).unwrap().duty
+}
+
+fn core_run(duty: &DutyCycle) -> RunOutput {
+    let mut m = builtin::find("cmm-lift").unwrap().build().unwrap();
+    twin::run(&mut m, Some(duty), &RunOptions::default(), &mut |_| {}).unwrap()
+}
+
+/// A new, empty database on the PostgreSQL server of `url`; its URL.
+async fn fresh_postgres_database(url: &str) -> String {
+    use sqlx::Connection;
+    sqlx::any::install_default_drivers();
+    let (server, _) = url.rsplit_once('/').expect("a database URL ends in /NAME");
+    let name = format!("hydrotwin_replicas_{}", new_id());
+    let mut admin = sqlx::AnyConnection::connect(url).await.unwrap();
+    sqlx::raw_sql(sqlx::AssertSqlSafe(format!("CREATE DATABASE {name}")))
+        .execute(&mut admin)
+        .await
+        .unwrap();
+    admin.close().await.unwrap();
+    format!("{server}/{name}")
+}
+
+/// Uploads in this order; upload `k` is recorded file `k % 2` starting at
+/// `START_S + k * 600` s, so the later duty cycles often arrive first.
+const UPLOAD_ORDER: [usize; 6] = [3, 0, 5, 1, 4, 2];
+const START_S: f64 = 1_767_592_800.0;
+
+async fn two_pools_process_uploads_once(url: &str) {
+    let duties = [duty(&data("cmm-lift-duty-1.csv")), duty(&data("cmm-lift-duty-2.csv"))];
+    let core: Vec<RunOutput> = duties.iter().map(core_run).collect();
+
+    let stores = [Store::open(url).await.unwrap(), Store::open(url).await.unwrap()];
+    let (stop_tx, stop_rx) = watch::channel(false);
+    let pools: Vec<Jobs> = stores
+        .iter()
+        .map(|s| {
+            Jobs::new(
+                s.clone(),
+                Arc::new(Metrics::default()),
+                RunLimits { wall_time: None },
+                2,
+            )
+        })
+        .collect();
+    assert_ne!(pools[0].lease.worker, pools[1].lease.worker);
+    let handles = [
+        pools[0].start(stop_rx.clone()).await.unwrap(),
+        pools[1].start(stop_rx).await.unwrap(),
+    ];
+
+    let tenant = stores[0].ensure_tenant("acme").await.unwrap();
+    let asset = stores[0]
+        .create_asset(
+            &tenant.id,
+            &NewAsset {
+                machine: "cmm-lift".into(),
+                serial: "SN-1".into(),
+                commissioned: "2026-01-01".into(),
+                prior_damage: 0.0,
+                allowed_damage: 1.0,
+                hours_per_day: 8.0,
+            },
+        )
+        .await
+        .unwrap();
+    let mut runs = vec![String::new(); UPLOAD_ORDER.len()];
+    for (i, &k) in UPLOAD_ORDER.iter().enumerate() {
+        // alternate the replica that accepts the upload
+        let (run, fresh) = stores[i % 2]
+            .accept_duty_cycle(&NewDutyCycle {
+                tenant: &tenant.id,
+                asset: &asset.id,
+                start_s: START_S + k as f64 * 600.0,
+                duty: &duties[k % 2],
+                idempotency_key: None,
+            })
+            .await
+            .unwrap();
+        assert!(fresh);
+        pools[i % 2].wake();
+        runs[k] = run;
+    }
+
+    let started = Instant::now();
+    loop {
+        let mut pending = 0;
+        for run in &runs {
+            let r = stores[0].run_by_id(run).await.unwrap().unwrap();
+            assert_ne!(r.status, RunStatus::Failed, "run {run} failed: {:?}", r.reason);
+            pending += usize::from(r.status != RunStatus::Done);
+        }
+        if pending == 0 {
+            break;
+        }
+        assert!(started.elapsed() < Duration::from_secs(300), "{pending} runs not done");
+        tokio::time::sleep(Duration::from_millis(100)).await;
+    }
+    let _ = stop_tx.send(true);
+    for h in handles {
+        h.await.unwrap();
+    }
+
+    let workers: BTreeSet<String> = [pools[0].lease.worker.clone(), pools[1].lease.worker.clone()].into();
+    let mut holders = BTreeSet::new();
+    for run in &runs {
+        let r = stores[0].run_by_id(run).await.unwrap().unwrap();
+        assert_eq!(r.attempts, 1, "run {run} was started more than once");
+        let holder = stores[0].run_lease(run).await.unwrap().unwrap().0.unwrap();
+        assert!(workers.contains(&holder), "{holder}");
+        holders.insert(holder);
+    }
+    println!("runs done by {} of the 2 pools", holders.len());
+
+    let history = stores[1].damage_history(&asset.id).await.unwrap();
+    let rows = stores[1].fatigue_rows(&asset.id).await.unwrap();
+    let hot_spots = &core[0].hot_spots;
+    assert!(!hot_spots.is_empty());
+    assert_eq!(rows.len(), hot_spots.len());
+    assert_eq!(
+        history.len(),
+        hot_spots.len() * runs.len(),
+        "one damage point per hot spot and run"
+    );
+    for h in hot_spots {
+        for run in &runs {
+            let n = history
+                .iter()
+                .filter(|p| &p.run_id == run && p.hot_spot == h.name)
+                .count();
+            assert_eq!(n, 1, "{} / {run}", h.name);
+        }
+        let model = DamageModel::plain(catalogue::curve(&h.curve).unwrap());
+        let mut acc = FatigueAccumulator::new(model, HYSTERESIS_MPA).unwrap();
+        for k in 0..runs.len() {
+            let series = core[k % 2].hot_spots.iter().find(|x| x.name == h.name).unwrap();
+            let mpa: Vec<f64> = series.stress_pa.iter().map(|s| s * 1e-6).collect();
+            acc.feed(&mpa).unwrap();
+        }
+        let expected = acc.report().unwrap();
+        let row = rows.iter().find(|r| r.hot_spot == h.name).unwrap();
+        assert_eq!(row.damage, expected.damage(), "{}", h.name);
+        assert_eq!(row.cycles, expected.cycles(), "{}", h.name);
+        let last = history.iter().filter(|p| p.hot_spot == h.name).next_back().unwrap();
+        assert_eq!(last.run_id, runs[runs.len() - 1], "history in time order");
+        assert_eq!(last.damage, expected.damage());
+    }
+    for s in &stores {
+        s.close().await;
+    }
+}
+
+/// Two pools on one SQLite file (WAL; the fatigue count holds the write lock).
+#[tokio::test(flavor = "multi_thread", worker_threads = 4)]
+async fn two_pools_on_one_sqlite_file_run_each_upload_once_and_count_fatigue_in_time_order() {
+    let dir = std::env::temp_dir().join(format!("hydrotwin-replicas-{}", new_id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    two_pools_process_uploads_once(&format!("sqlite://{}", dir.join("shared.db").display())).await;
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Two pools on one PostgreSQL database (`FOR UPDATE SKIP LOCKED` claims, the
+/// fatigue count holds the asset's counter row lock).
+#[tokio::test(flavor = "multi_thread", worker_threads = 4)]
+async fn two_pools_on_one_postgres_database_run_each_upload_once_and_count_fatigue_in_time_order() {
+    let Ok(url) = std::env::var("HYDROTWIN_TEST_POSTGRES_URL") else {
+        println!("skipped: HYDROTWIN_TEST_POSTGRES_URL is not set");
+        return;
+    };
+    two_pools_process_uploads_once(&fresh_postgres_database(&url).await).await;
+}
