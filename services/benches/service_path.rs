@@ -78,7 +78,7 @@ impl Drop for Server {
     }
 }
 
-fn agent() -> ureq::Agent {
+fn new_agent() -> ureq::Agent {
     ureq::Agent::new_with_config(ureq::config::Config::builder().http_status_as_error(false).build())
 }
 
@@ -174,7 +174,7 @@ fn main() {
         .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let key = String::from_utf8(out.stdout).unwrap().trim().to_string();
-    let agent = agent();
+    let agent = new_agent();
 
     // a) the whole path, one fresh asset per sample
     let mut path_s = Vec::new();
@@ -228,7 +228,7 @@ fn main() {
             let url = format!("{}/api/v1/assets/{}/duty-cycles", server.base, assets[i % assets.len()]);
             let key = key.clone();
             std::thread::spawn(move || {
-                let agent = agent();
+                let agent = new_agent();
                 start.wait();
                 let t = Instant::now();
                 let (status, accepted) = request(&agent, "POST", &url, &key, Some(("text/csv", &body)));

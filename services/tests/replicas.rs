@@ -5,7 +5,8 @@
 //! damage point per hot spot), and each hot spot's damage must equal one
 //! `core::fatigue` count over the asset's whole history concatenated in
 //! duty-cycle time order, although the uploads arrive out of order and the
-//! two pools count the asset's runs concurrently.
+//! two pools count the asset's runs concurrently. The pools' 1 s leases
+//! hold only because they are renewed while a run goes on.
 
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
@@ -63,12 +64,14 @@ async fn two_pools_process_uploads_once(url: &str) {
     let pools: Vec<Jobs> = stores
         .iter()
         .map(|s| {
+            // leases shorter than a worker's share of the batch: they hold only by renewal
             Jobs::new(
                 s.clone(),
                 Arc::new(Metrics::default()),
                 RunLimits { wall_time: None },
                 2,
             )
+            .with_lease(Duration::from_secs(1))
         })
         .collect();
     assert_ne!(pools[0].lease.worker, pools[1].lease.worker);
@@ -169,7 +172,7 @@ async fn two_pools_process_uploads_once(url: &str) {
         let row = rows.iter().find(|r| r.hot_spot == h.name).unwrap();
         assert_eq!(row.damage, expected.damage(), "{}", h.name);
         assert_eq!(row.cycles, expected.cycles(), "{}", h.name);
-        let last = history.iter().filter(|p| p.hot_spot == h.name).next_back().unwrap();
+        let last = history.iter().rfind(|p| p.hot_spot == h.name).unwrap();
         assert_eq!(last.run_id, runs[runs.len() - 1], "history in time order");
         assert_eq!(last.damage, expected.damage());
     }

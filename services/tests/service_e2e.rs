@@ -594,3 +594,90 @@ fn killed_mid_run_completes_exactly_once_on(db: &str) {
         );
     }
 }
+
+/// A recorded duty cycle with its epoch time column `t` moved by `offset_s`.
+fn shifted_csv(file: &Path, offset_s: f64) -> Vec<u8> {
+    let text = std::fs::read_to_string(file).unwrap();
+    let mut lines = text.lines();
+    let mut out = format!("{}\n", lines.next().unwrap());
+    for line in lines {
+        let (t, rest) = line.split_once(',').unwrap();
+        out.push_str(&format!("{:.2},{rest}\n", t.parse::<f64>().unwrap() + offset_s));
+    }
+    out.into_bytes()
+}
+
+/// Two real server processes on one database, uploads alternating between
+/// them and arriving out of time order (upload `k` is recorded file `k % 2`
+/// moved by `k` hours; order 3, 0, 5, 1, 4, 2): every run is done after one
+/// attempt, each run has one damage point per hot spot, and each hot spot's
+/// damage equals one `FatigueAccumulator` over the six core stress series
+/// concatenated in time order, exactly.
+#[test]
+fn two_servers_on_one_sqlite_file_run_each_upload_once() {
+    let dir = TempDir::new("twoservers");
+    two_servers_run_each_upload_once(&dir.database());
+}
+
+/// Two server processes on one PostgreSQL database.
+#[test]
+fn two_servers_on_one_postgres_database_run_each_upload_once() {
+    if let Some(db) = postgres_database("twoservers") {
+        two_servers_run_each_upload_once(&db);
+    }
+}
+
+fn two_servers_run_each_upload_once(db: &str) {
+    let key = create_key(db, "acme");
+    let servers = [Server::start(db, &[]), Server::start(db, &[])];
+    let asset = create_asset(&servers[0], &key, "cmm-lift");
+    let files = [data("cmm-lift-duty-1.csv"), data("cmm-lift-duty-2.csv")];
+    let order = [3usize, 0, 5, 1, 4, 2];
+    let mut runs = vec![String::new(); order.len()];
+    for (i, &k) in order.iter().enumerate() {
+        let server = &servers[i % 2];
+        let (status, accepted) = call(
+            "POST",
+            &format!("{}/api/v1/assets/{asset}/duty-cycles", server.base),
+            Some(&key),
+            Some(("text/csv", shifted_csv(&files[k % 2], 3600.0 * k as f64))),
+            None,
+        );
+        assert_eq!(status, 202, "{accepted}");
+        runs[k] = accepted["run_id"].as_str().unwrap().to_string();
+    }
+    for (k, run) in runs.iter().enumerate() {
+        let view = wait_done(&servers[k % 2], &key, run);
+        assert_eq!(view["attempts"].as_i64(), Some(1), "{view}");
+    }
+    let core: Vec<RunOutput> = files.iter().map(|f| core_run("cmm-lift", f)).collect();
+    let (status, life) = get(&servers[1], &format!("/api/v1/assets/{asset}/life"), &key);
+    assert_eq!(status, 200, "{life}");
+    let history = life["history"].as_array().unwrap();
+    assert_eq!(history.len(), core[0].hot_spots.len() * runs.len(), "{life}");
+    for h in &core[0].hot_spots {
+        for run in &runs {
+            let n = history
+                .iter()
+                .filter(|p| p["run_id"] == run.as_str() && p["hot_spot"] == h.name.as_str())
+                .count();
+            assert_eq!(n, 1, "{} / {run}", h.name);
+        }
+        let model = DamageModel::plain(catalogue::curve(&h.curve).unwrap());
+        let mut acc = FatigueAccumulator::new(model, HYSTERESIS_MPA).unwrap();
+        for k in 0..runs.len() {
+            let x = core[k % 2].hot_spots.iter().find(|x| x.name == h.name).unwrap();
+            acc.feed(&x.stress_pa.iter().map(|s| s * 1e-6).collect::<Vec<_>>())
+                .unwrap();
+        }
+        let expected = acc.report().unwrap();
+        let got = life["hot_spots"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|x| x["hot_spot"] == h.name.as_str())
+            .unwrap();
+        assert_eq!(got["damage"].as_f64().unwrap(), expected.damage(), "{}", h.name);
+        assert_eq!(got["cycles"].as_f64().unwrap(), expected.cycles(), "{}", h.name);
+    }
+}
