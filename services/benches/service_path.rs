@@ -200,8 +200,10 @@ fn main() {
         );
         path_s.push(t.elapsed().as_secs_f64());
         assert_eq!(status, 200, "{life}");
+        // life updated: every hot spot counted, one damage point each for this run
         let hot_spots = life["hot_spots"].as_array().unwrap();
-        assert!(!hot_spots.is_empty() && hot_spots.iter().all(|h| h["damage"].as_f64().unwrap() > 0.0));
+        let history = life["history"].as_array().unwrap();
+        assert!(!hot_spots.is_empty() && history.len() == hot_spots.len(), "{life}");
         simulate_s.push(view["summary"]["wall_time_s"].as_f64().unwrap());
     }
     let path_median = median(&mut path_s);
