@@ -501,9 +501,11 @@ fn killed_service_resumes_on(db: &str) {
     assert!(history.iter().all(|p| p["run_id"] == run.as_str()));
 }
 
-/// kill -9 of the server while it simulates a run (status `running`,
+/// kill -9 of the server while it simulates a run (6 s of the 60 s cmm-lift
+/// duty cycle; status `running`,
 /// progress reported, its lease held by the dead process): a restarted server
-/// queues it again once the 1 s lease has expired and runs it to the end;
+/// queues it again once the 1 s lease has expired and runs it to the end
+/// (the 6 s take well over 1 s to simulate, so the lease holds by renewal);
 /// the run is done after two attempts and counted into the asset exactly
 /// once: one damage point per hot spot, the damage equal to one
 /// `FatigueAccumulator` over the core's stress series of the duty cycle.
@@ -525,12 +527,13 @@ fn killed_mid_run_completes_exactly_once_on(db: &str) {
     let key = create_key(db, "acme");
     let server = Server::start(db, &["--lease-s", "1"]);
     let asset = create_asset(&server, &key, "cmm-lift");
-    let file = data("cmm-lift-duty-1.csv");
-    let (status, accepted) = post_csv(
-        &server,
-        &format!("/api/v1/assets/{asset}/duty-cycles"),
-        &key,
-        &file,
+    // long enough to be seen running: the first 6 s of the 60 s duty cycle
+    let csv = prefix_csv(&data("cmm-lift-duty-60s.csv"), 6.0);
+    let (status, accepted) = call(
+        "POST",
+        &format!("{}/api/v1/assets/{asset}/duty-cycles", server.base),
+        Some(&key),
+        Some(("text/csv", csv.clone())),
         None,
     );
     assert_eq!(status, 202, "{accepted}");
@@ -568,7 +571,9 @@ fn killed_mid_run_completes_exactly_once_on(db: &str) {
     assert_eq!(view["attempts"].as_i64(), Some(2), "{view}");
     let (_, life) = get(&server, &format!("/api/v1/assets/{asset}/life"), &key);
     let history = life["history"].as_array().unwrap();
-    let core = core_run("cmm-lift", &file);
+    let mut m = builtin::find("cmm-lift").unwrap().build().unwrap();
+    let duty = DutyCycleFile::from_table(read_table(&csv[..], "recorded").unwrap()).unwrap();
+    let core = twin::run(&mut m, Some(&duty.duty), &RunOptions::default(), &mut |_| {}).unwrap();
     assert_eq!(
         history.len(),
         core.hot_spots.len(),
@@ -593,6 +598,22 @@ fn killed_mid_run_completes_exactly_once_on(db: &str) {
             h.name
         );
     }
+}
+
+/// The first `seconds` of a recorded duty cycle (epoch time column `t`).
+fn prefix_csv(file: &Path, seconds: f64) -> Vec<u8> {
+    let text = std::fs::read_to_string(file).unwrap();
+    let mut lines = text.lines();
+    let mut out = format!("{}\n", lines.next().unwrap());
+    let mut t0 = None;
+    for line in lines {
+        let t: f64 = line.split_once(',').unwrap().0.parse().unwrap();
+        if t - *t0.get_or_insert(t) < seconds {
+            out.push_str(line);
+            out.push('\n');
+        }
+    }
+    out.into_bytes()
 }
 
 /// A recorded duty cycle with its epoch time column `t` moved by `offset_s`.
