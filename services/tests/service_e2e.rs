@@ -505,7 +505,8 @@ fn killed_service_resumes_on(db: &str) {
 /// duty cycle; status `running`,
 /// progress reported, its lease held by the dead process): a restarted server
 /// queues it again once the 1 s lease has expired and runs it to the end
-/// (the 6 s take well over 1 s to simulate, so the lease holds by renewal);
+/// (when the 6 s take longer than 1 s to simulate, the lease holds only by
+/// renewal);
 /// the run is done after two attempts and counted into the asset exactly
 /// once: one damage point per hot spot, the damage equal to one
 /// `FatigueAccumulator` over the core's stress series of the duty cycle.
