@@ -18,6 +18,11 @@ const SQLITE: &[(i64, &str, &str)] = &[
         "run_recordings",
         include_str!("../../../migrations/sqlite/0002_run_recordings.sql"),
     ),
+    (
+        3,
+        "leases_and_fatigue_counters",
+        include_str!("../../../migrations/sqlite/0003_leases_and_fatigue_counters.sql"),
+    ),
 ];
 
 /// `(version, name, SQL)` of every PostgreSQL migration.
@@ -31,6 +36,11 @@ const POSTGRES: &[(i64, &str, &str)] = &[
         2,
         "run_recordings",
         include_str!("../../../migrations/postgres/0002_run_recordings.sql"),
+    ),
+    (
+        3,
+        "leases_and_fatigue_counters",
+        include_str!("../../../migrations/postgres/0003_leases_and_fatigue_counters.sql"),
     ),
 ];
 
