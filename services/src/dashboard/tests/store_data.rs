@@ -4,15 +4,15 @@
 //! from the API's counter, sensor series that reproduce the run's fit) and
 //! another tenant sees none of it.
 
-use tokio::sync::Mutex;
+use std::time::Duration;
 
 use crate::api::upload::parse_csv;
 use crate::api::{cycles_of, today};
 use crate::dashboard::view_model::RunStatus;
 use crate::dashboard::{DashboardData, StoreDashboardData, worst_hot_spot};
-use crate::jobs::{RunLimits, RunSummary, asset_life, execute_run};
+use crate::jobs::{RunLimits, RunOutcome, RunSummary, asset_life, execute_run};
 use crate::recording::{entity_paths, read_summary};
-use crate::store::{NewAsset, NewDutyCycle, Store, new_id};
+use crate::store::{Lease, NewAsset, NewDutyCycle, Store, new_id};
 
 const DUTY: &str = include_str!("../../../../tests/data/cmm-lift-duty-1.csv");
 
@@ -74,10 +74,12 @@ async fn store_data_shows_the_stored_cmm_lift_run_to_its_tenant_only() {
         })
         .await
         .unwrap();
-    assert!(store.claim_run(&run).await.unwrap());
-    execute_run(&store, &run, RunLimits { wall_time: None }, &Mutex::new(()))
-        .await
-        .unwrap();
+    let lease = Lease::for_this_process(Duration::from_secs(30));
+    assert!(store.claim_run(&run, &lease).await.unwrap());
+    assert_eq!(
+        execute_run(&store, &run, RunLimits { wall_time: None }, &lease).await,
+        RunOutcome::Done
+    );
     let summary: RunSummary =
         serde_json::from_str(&store.run(&tenant.id, &run).await.unwrap().unwrap().summary.unwrap()).unwrap();
     assert!(!summary.hot_spots.is_empty() && !summary.sensors.is_empty());
