@@ -16,7 +16,7 @@
 //! gradient and Hessian follow from `dq/dPsi = -R ~z T` and the geometric
 //! term of [`super::rotated::rotated_hessian`], so the tangent is exact.
 
-use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+use nalgebra::{Matrix3, Vector3};
 
 use super::error::{MechError, finite_vector, non_negative, positive};
 use super::node::NodeDofs;
@@ -47,6 +47,32 @@ struct HingeState {
     r: [Matrix3<f64>; 2],
     t: [Matrix3<f64>; 2],
     q: [Vector3<f64>; VECTORS],
+}
+
+/// Generalised-coordinate blocks of the hinge energy: `d_A`, `d_B`, then
+/// the rotating vectors `q_k` (block `2 + k`).
+const BLOCKS: usize = 2 + VECTORS;
+
+/// Gradient and (optionally) the non-zero Hessian blocks of the hinge
+/// energy over the generalised-coordinate blocks.
+struct Energy {
+    g: [Vector3<f64>; BLOCKS],
+    h: [[Option<Matrix3<f64>>; BLOCKS]; BLOCKS],
+}
+
+impl Energy {
+    fn add_h(&mut self, i: usize, j: usize, m: Matrix3<f64>) {
+        let blk = &mut self.h[i][j];
+        *blk = Some(blk.map_or(m, |b| b + m));
+    }
+}
+
+/// `f = J^T g` into the residual, block by block.
+fn add_gradient(e: &Energy, chain: &[(usize, Matrix3<f64>); BLOCKS], out: &mut LocalContribution) {
+    for (g, (at, j)) in e.g.iter().zip(chain) {
+        let mut r = out.residual.fixed_rows_mut::<3>(*at);
+        r += j.transpose() * g;
+    }
 }
 
 impl Hinge {
@@ -125,6 +151,93 @@ impl Hinge {
         }
     }
 
+    /// Gradient (and with `hessian` the Hessian) of the hinge energy over
+    /// the generalised-coordinate blocks `d_A, d_B, q_0 .. q_5`.
+    fn energy(&self, s: &HingeState, hessian: bool) -> Energy {
+        let mut e = Energy {
+            g: [Vector3::zeros(); BLOCKS],
+            h: [[None; BLOCKS]; BLOCKS],
+        };
+        let i3 = Matrix3::<f64>::identity();
+        // translation: gap = d_B - d_A + e - R_A e (block 2 is q_0 = R_A e)
+        let gap = s.d[1] - s.d[0] + self.offset - s.q[0];
+        let kt = self.k_translation;
+        let rows = [(0usize, -1.0), (1, 1.0), (2, -1.0)];
+        for &(i, si) in &rows {
+            e.g[i] += gap * (kt * si);
+            if hessian {
+                for &(j, sj) in &rows {
+                    e.add_h(i, j, i3 * (kt * si * sj));
+                }
+            }
+        }
+        // tilt: R_B a - R_A a (blocks 3 and 4)
+        let tilt = s.q[2] - s.q[1];
+        let kr = self.k_tilt;
+        let rows = [(3usize, -1.0), (4, 1.0)];
+        for &(i, si) in &rows {
+            e.g[i] += tilt * (kr * si);
+            if hessian {
+                for &(j, sj) in &rows {
+                    e.add_h(i, j, i3 * (kr * si * sj));
+                }
+            }
+        }
+        // about the axis: theta = atan2(y, x), x = q3.q4, y = q5.q4 (blocks 5, 6, 7)
+        if let Some(kh) = self.k_axial {
+            let (theta, x, y) = Self::angle(&s.q);
+            let r2 = x * x + y * y;
+            if r2 > 0.0 {
+                let (tx, ty) = (-y / r2, x / r2);
+                let zero = Vector3::zeros();
+                // dx/dq and dy/dq over (q3, q4, q5)
+                let gx = [s.q[4], s.q[3], zero];
+                let gy = [zero, s.q[5], s.q[4]];
+                let gt: [Vector3<f64>; 3] = std::array::from_fn(|a| gx[a] * tx + gy[a] * ty);
+                for (a, gta) in gt.iter().enumerate() {
+                    e.g[5 + a] += gta * (kh * theta);
+                }
+                if hessian {
+                    let (txx, tyy, txy) = (
+                        2.0 * x * y / (r2 * r2),
+                        -2.0 * x * y / (r2 * r2),
+                        (y * y - x * x) / (r2 * r2),
+                    );
+                    for a in 0..3 {
+                        for b in 0..3 {
+                            let mut ht = gx[a] * gx[b].transpose() * txx
+                                + (gx[a] * gy[b].transpose() + gy[a] * gx[b].transpose()) * txy
+                                + gy[a] * gy[b].transpose() * tyy;
+                            // d2x/dq3 dq4 = I, d2y/dq5 dq4 = I
+                            if matches!((a, b), (0, 1) | (1, 0)) {
+                                ht += i3 * tx;
+                            }
+                            if matches!((a, b), (2, 1) | (1, 2)) {
+                                ht += i3 * ty;
+                            }
+                            e.add_h(5 + a, 5 + b, (gt[a] * gt[b].transpose() + ht * theta) * kh);
+                        }
+                    }
+                }
+            }
+        }
+        e
+    }
+
+    /// Per block: the first local unknown it maps to and its Jacobian
+    /// (identity for the displacements, `dq/dPsi` for the rotating vectors).
+    fn chain(&self, s: &HingeState) -> [(usize, Matrix3<f64>); BLOCKS] {
+        let vs = self.vectors();
+        std::array::from_fn(|b| match b {
+            0 => (0, Matrix3::identity()),
+            1 => (6, Matrix3::identity()),
+            _ => {
+                let (node, z) = &vs[b - 2];
+                (6 * node + 3, rotated_jacobian(&s.r[*node], &s.t[*node], z))
+            }
+        })
+    }
+
     /// Relative rotation angle about the axis, rad.
     fn angle(q: &[Vector3<f64>; VECTORS]) -> (f64, f64, f64) {
         let x = q[3].dot(&q[4]);
@@ -144,87 +257,35 @@ impl Element for Hinge {
 
     fn evaluate(&self, _ctx: &EvalContext, state: &LocalState, out: &mut LocalContribution) {
         let s = self.state(state.u);
-        // generalised coordinates: d_A (0..3), d_B (3..6), q_k (6 + 3k ..)
-        const N: usize = 6 + 3 * VECTORS;
-        let mut g = DVector::<f64>::zeros(N);
-        let mut h = DMatrix::<f64>::zeros(N, N);
-        let i3 = Matrix3::<f64>::identity();
-        let add_block = |h: &mut DMatrix<f64>, i: usize, j: usize, m: &Matrix3<f64>| {
-            let mut v = h.fixed_view_mut::<3, 3>(i, j);
-            v += m;
-        };
-        // translation: gap = d_B - d_A + e - R_A e
-        let gap = s.d[1] - s.d[0] + self.offset - s.q[0];
-        let kt = self.k_translation;
-        let rows = [(0usize, -1.0), (3, 1.0), (6, -1.0)];
-        for &(i, si) in &rows {
-            let mut gi = g.fixed_rows_mut::<3>(i);
-            gi += gap * (kt * si);
-            for &(j, sj) in &rows {
-                add_block(&mut h, i, j, &(i3 * (kt * si * sj)));
+        let e = self.energy(&s, true);
+        let chain = self.chain(&s);
+        add_gradient(&e, &chain, out);
+        // K = J^T H J block by block, plus the geometric terms of the rotating vectors
+        for (a, row) in e.h.iter().enumerate() {
+            for (b, blk) in row.iter().enumerate() {
+                if let Some(h) = blk {
+                    let (ra, ja) = &chain[a];
+                    let (cb, jb) = &chain[b];
+                    let mut v = out.k.fixed_view_mut::<3, 3>(*ra, *cb);
+                    v += ja.transpose() * h * jb;
+                }
             }
         }
-        // tilt: R_B a - R_A a
-        let tilt = s.q[2] - s.q[1];
-        let kr = self.k_tilt;
-        for &(i, si) in &[(9usize, -1.0), (12, 1.0)] {
-            let mut gi = g.fixed_rows_mut::<3>(i);
-            gi += tilt * (kr * si);
-            for &(j, sj) in &[(9usize, -1.0), (12, 1.0)] {
-                add_block(&mut h, i, j, &(i3 * (kr * si * sj)));
-            }
-        }
-        // about the axis: theta = atan2(y, x), x = q3.q4, y = q5.q4
-        if let Some(kh) = self.k_axial {
-            let (theta, x, y) = Self::angle(&s.q);
-            let r2 = x * x + y * y;
-            if r2 > 0.0 {
-                let (tx, ty) = (-y / r2, x / r2);
-                let (txx, tyy, txy) = (
-                    2.0 * x * y / (r2 * r2),
-                    -2.0 * x * y / (r2 * r2),
-                    (y * y - x * x) / (r2 * r2),
-                );
-                let mut gx = DVector::<f64>::zeros(N);
-                let mut gy = DVector::<f64>::zeros(N);
-                gx.fixed_rows_mut::<3>(15).copy_from(&s.q[4]);
-                gx.fixed_rows_mut::<3>(18).copy_from(&s.q[3]);
-                gy.fixed_rows_mut::<3>(21).copy_from(&s.q[4]);
-                gy.fixed_rows_mut::<3>(18).copy_from(&s.q[5]);
-                let gt = &gx * tx + &gy * ty;
-                let mut ht = &gx * gx.transpose() * txx
-                    + (&gx * gy.transpose() + &gy * gx.transpose()) * txy
-                    + &gy * gy.transpose() * tyy;
-                add_block(&mut ht, 15, 18, &(i3 * tx));
-                add_block(&mut ht, 18, 15, &(i3 * tx));
-                add_block(&mut ht, 21, 18, &(i3 * ty));
-                add_block(&mut ht, 18, 21, &(i3 * ty));
-                g += &gt * (kh * theta);
-                h += (&gt * gt.transpose() + ht * theta) * kh;
-            }
-        }
-        // chain rule to the 12 node unknowns
-        let mut j = DMatrix::<f64>::zeros(N, 12);
-        j.fixed_view_mut::<3, 3>(0, 0).copy_from(&i3);
-        j.fixed_view_mut::<3, 3>(3, 6).copy_from(&i3);
-        let vs = self.vectors();
-        for (k, (node, z)) in vs.iter().enumerate() {
-            let jac = rotated_jacobian(&s.r[*node], &s.t[*node], z);
-            j.fixed_view_mut::<3, 3>(6 + 3 * k, 6 * node + 3).copy_from(&jac);
-        }
-        let f = j.transpose() * &g;
-        let mut k = j.transpose() * &h * &j;
-        for (kk, (node, z)) in vs.iter().enumerate() {
-            let lam = Vector3::new(g[6 + 3 * kk], g[7 + 3 * kk], g[8 + 3 * kk]);
+        for (k, (node, z)) in self.vectors().iter().enumerate() {
+            let lam = e.g[2 + k];
             if lam.norm() > 0.0 {
                 let geo = rotated_hessian(&s.psi[*node], &s.r[*node], &s.t[*node], z, &lam);
                 let at = 6 * node + 3;
-                let mut v = k.fixed_view_mut::<3, 3>(at, at);
+                let mut v = out.k.fixed_view_mut::<3, 3>(at, at);
                 v += geo;
             }
         }
-        out.residual += f;
-        out.k += k;
+    }
+
+    fn evaluate_residual(&self, _ctx: &EvalContext, state: &LocalState, out: &mut LocalContribution) {
+        let s = self.state(state.u);
+        let e = self.energy(&s, false);
+        add_gradient(&e, &self.chain(&s), out);
     }
 
     fn output_specs(&self) -> Vec<OutputSpec> {
