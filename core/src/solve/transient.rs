@@ -14,9 +14,14 @@
 //! A step with `err > 1` is rejected; the next step is
 //! `h * clamp(safety err^(-1/3), min_shrink, max_growth)`, kept unchanged
 //! when that factor is within `[0.9, 1.3]` so the factorisation can be
-//! reused (modified Newton across steps); a step that took more than 3 Newton
+//! reused (modified Newton across steps, also for steps within 10% of the
+//! factorised one); a step that took more than 3 Newton
 //! iterations may not grow the next one, more than 6 shrink it by 0.7. Steps land exactly on signal
-//! breakpoints and output times; a step that ends on a breakpoint evaluates
+//! breakpoints and output times (a step up to 5% longer than proposed lands
+//! on one); with adaptive steps the distance to the next one is split into
+//! equal steps no longer than the proposal, so a regular output grid keeps
+//! the step (and its factorisation) unchanged; fixed steps halve the
+//! distance when two would overshoot. A step that ends on a breakpoint evaluates
 //! the elements at the left limit of the signals (the largest float below
 //! the breakpoint), and the step after it restarts from the initial step
 //! size. A Newton failure quarters the step; below the minimum step the run
@@ -163,6 +168,8 @@ pub struct Transient<'m> {
     newton: Newton,
     coefficients: Coefficients,
     coefficient_step: f64,
+    /// Step of the iteration matrix the Newton factorisation holds (NaN: none).
+    factor_step: f64,
     /// The last accepted state.
     pub state: State,
     /// Auxiliary acceleration (second order) or rate (first order).
@@ -185,6 +192,15 @@ const MAX_FIXED_HALVINGS: i32 = 10;
 const FAST_NEWTON: usize = 3;
 /// Newton iterations above which the next step shrinks.
 const SLOW_NEWTON: usize = 6;
+/// Relative step change up to which a factorisation is kept: the mass term
+/// `c_a M` of the iteration matrix changes by at most about 20%, so modified
+/// Newton still contracts (and refactorises by itself when it does not).
+const REUSE_STEP_CHANGE: f64 = 0.1;
+/// A step may grow by this factor to land on a stop.
+const LANDING_STRETCH: f64 = 1.05;
+/// Relative slack of the equal split of the distance to the next stop, so
+/// a distance of a whole number of steps (up to rounding) keeps the step.
+const EQUAL_SPLIT_SLACK: f64 = 1e-9;
 
 impl<'m> Transient<'m> {
     /// Checks the options, builds the pattern and the symbolic factorisation
@@ -246,6 +262,7 @@ impl<'m> Transient<'m> {
             newton,
             coefficients: Coefficients::uniform(model.len(), 1.0, 0.0, 0.0),
             coefficient_step: f64::NAN,
+            factor_step: f64::NAN,
             aux,
             rate_slope: vec![0.0; model.len()],
             slope_valid: false,
@@ -274,7 +291,13 @@ impl<'m> Transient<'m> {
             self.coefficients.a[i] = ca;
         }
         self.coefficient_step = h;
-        self.newton.invalidate();
+        // a factorisation made for a step within REUSE_STEP_CHANGE of this one
+        // still contracts; the Newton iteration refactorises when it does not
+        let close = (h / self.factor_step - 1.0).abs() <= REUSE_STEP_CHANGE;
+        if !close {
+            self.newton.invalidate();
+            self.factor_step = f64::NAN;
+        }
     }
 
     /// Predictor of eq. 145 for a step `h` from the accepted state.
@@ -408,13 +431,16 @@ impl<'m> Transient<'m> {
                 stop_idx += 1;
             }
             let (stop, stop_is_break) = stops[stop_idx.min(stops.len() - 1)];
+            let remaining = stop - t;
             let mut h = self.h;
-            let mut lands = false;
-            if t + 1.05 * h >= stop {
-                h = stop - t;
-                lands = true;
+            let lands = t + LANDING_STRETCH * h >= stop;
+            if lands {
+                h = remaining;
+            } else if adaptive.is_some() {
+                // equal steps to the next stop, none longer than proposed
+                h = remaining / (remaining / h * (1.0 - EQUAL_SPLIT_SLACK)).ceil();
             } else if t + 2.0 * h > stop {
-                h = 0.5 * (stop - t);
+                h = 0.5 * remaining;
             }
             let t_new = if lands { stop } else { t + h };
             // the step that ends on a breakpoint sees the signals' left limits
@@ -426,6 +452,7 @@ impl<'m> Transient<'m> {
             self.set_step(h);
             self.predict(h, t_eval, &mut next);
             next.t = t_new;
+            let factorizations = self.report.factorizations;
             let result = self.newton.solve(
                 model,
                 t_eval,
@@ -434,6 +461,9 @@ impl<'m> Transient<'m> {
                 &self.options.newton,
                 &mut self.report,
             );
+            if self.report.factorizations != factorizations {
+                self.factor_step = h;
+            }
             let finite = next.u.iter().chain(&next.v).chain(&next.a).all(|x| x.is_finite());
             let iterations = *result.as_ref().unwrap_or(&0);
             let failure = match result {
