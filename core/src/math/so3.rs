@@ -51,12 +51,40 @@ const SINC_SERIES: [f64; SERIES_TERMS] = series_coefficients(1);
 const G_SERIES: [f64; SERIES_TERMS] = series_coefficients(2);
 const B_SERIES: [f64; SERIES_TERMS] = series_coefficients(3);
 
-/// A polynomial in `x` with its first and second derivatives (Horner).
-fn horner(c: &[f64; SERIES_TERMS], x: f64) -> (f64, f64, f64) {
-    let mut p = c[SERIES_TERMS - 1];
+/// Series terms needed at `x = psi^2`: `(x_max, terms)` such that below
+/// `x_max` every neglected term of the three series and of their first and
+/// second derivatives is below `1e-17` times the leading term (an order
+/// below the rounding of the sum); above the last entry all
+/// [`SERIES_TERMS`] are used. Small rotations, the usual case, need 6-9.
+const SERIES_TRUNCATION: [(f64, usize); 10] = [
+    (1.0e-16, 3),
+    (7.0e-8, 4),
+    (6.9e-5, 5),
+    (2.4e-3, 6),
+    (2.2e-2, 7),
+    (0.1, 8),
+    (0.31, 9),
+    (0.74, 10),
+    (1.5, 11),
+    (2.68, 12),
+];
+
+/// Number of series terms used at `x = psi^2` (see [`SERIES_TRUNCATION`]).
+fn series_terms(x: f64) -> usize {
+    SERIES_TRUNCATION
+        .iter()
+        .find(|&&(x_max, _)| x <= x_max)
+        .map_or(SERIES_TERMS, |&(_, terms)| terms)
+}
+
+/// A polynomial in `x` with its first and second derivatives (Horner),
+/// with the coefficients `c` (at least one).
+fn horner(c: &[f64], x: f64) -> (f64, f64, f64) {
+    let n = c.len();
+    let mut p = c[n - 1];
     let mut dp = 0.0;
     let mut ddp = 0.0;
-    for k in (0..SERIES_TERMS - 1).rev() {
+    for k in (0..n - 1).rev() {
         ddp = ddp * x + dp;
         dp = dp * x + p;
         p = p * x + c[k];
@@ -100,12 +128,13 @@ impl RotationCoefficients {
         }
     }
 
-    /// Taylor series in `x = psi^2`: `sinc = sum (-1)^k x^k / (2k+1)!`,
+    /// Taylor series in `x = psi^2` (as many terms as [`series_terms`] says): `sinc = sum (-1)^k x^k / (2k+1)!`,
     /// `g = sum (-1)^k x^k / (2k+2)!`, `b = sum (-1)^k x^k / (2k+3)!`.
     pub fn series(x: f64) -> Self {
-        let (sinc, _, _) = horner(&SINC_SERIES, x);
-        let (g, g_x, g_xx) = horner(&G_SERIES, x);
-        let (b, b_x, b_xx) = horner(&B_SERIES, x);
+        let m = series_terms(x);
+        let (sinc, _, _) = horner(&SINC_SERIES[..m], x);
+        let (g, g_x, g_xx) = horner(&G_SERIES[..m], x);
+        let (b, b_x, b_xx) = horner(&B_SERIES[..m], x);
         Self {
             sinc,
             g,
@@ -422,6 +451,30 @@ pub fn rescale_motion(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The truncated series (Taylor series of sin, cos: `sinc`, `g`, `b`
+    /// and their x-derivatives) agree with all 16 terms to rounding (4 ulp)
+    /// on `[0, 4)`, at and just above every truncation limit.
+    #[test]
+    fn truncated_series_match_the_full_series_to_rounding() {
+        let mut xs: Vec<f64> = (0..4000).map(|k| k as f64 * 1e-3).collect();
+        for &(x_max, _) in &SERIES_TRUNCATION {
+            xs.extend([x_max, x_max.next_up(), 1.01 * x_max]);
+        }
+        for x in xs.into_iter().filter(|&x| x < 4.0) {
+            let m = series_terms(x);
+            for series in [&SINC_SERIES, &G_SERIES, &B_SERIES] {
+                let full = horner(series, x);
+                let cut = horner(&series[..m], x);
+                for (a, b) in [(cut.0, full.0), (cut.1, full.1), (cut.2, full.2)] {
+                    assert!(
+                        (a - b).abs() <= 4.0 * f64::EPSILON * b.abs(),
+                        "x {x}, {m} terms: {a} vs {b}"
+                    );
+                }
+            }
+        }
+    }
 
     fn samples() -> Vec<Vector3<f64>> {
         vec![
