@@ -242,23 +242,30 @@ impl BeamCore {
             .copy_from(&(tt * n.cross(&y) + c1p.transpose() * m));
         g.fixed_rows_mut::<3>(6).copy_from(&(tt * m));
 
-        let mut q = M9x12::zeros();
-        let i3 = Matrix3::<f64>::identity();
-        q.fixed_view_mut::<3, 3>(0, 0).copy_from(&(-i3 / l));
-        q.fixed_view_mut::<3, 3>(0, 6).copy_from(&(i3 / l));
-        q.fixed_view_mut::<3, 3>(3, 3).copy_from(&(i3 * 0.5));
-        q.fixed_view_mut::<3, 3>(3, 9).copy_from(&(i3 * 0.5));
-        q.fixed_view_mut::<3, 3>(6, 3).copy_from(&(-i3 / l));
-        q.fixed_view_mut::<3, 3>(6, 9).copy_from(&(i3 / l));
-
-        let qt = q.transpose();
+        // r = Q^T g L with the midpoint interpolation Q of the module docs,
+        // written out block by block (Q is mostly zeros)
+        let (g_x, g_psi, g_kappa) = (g.fixed_rows::<3>(0), g.fixed_rows::<3>(3), g.fixed_rows::<3>(6));
+        let mut force = V12::zeros();
+        force.fixed_rows_mut::<3>(0).copy_from(&(-g_x));
+        force.fixed_rows_mut::<3>(3).copy_from(&(g_psi * (0.5 * l) - g_kappa));
+        force.fixed_rows_mut::<3>(6).copy_from(&g_x);
+        force.fixed_rows_mut::<3>(9).copy_from(&(g_psi * (0.5 * l) + g_kappa));
         let mut out = BeamLocal {
-            r: qt * g * l,
+            r: force,
             k: M12::zeros(),
             c: M12::zeros(),
             m: M12::zeros(),
         };
         if jacobians {
+            let mut q = M9x12::zeros();
+            let i3 = Matrix3::<f64>::identity();
+            q.fixed_view_mut::<3, 3>(0, 0).copy_from(&(-i3 / l));
+            q.fixed_view_mut::<3, 3>(0, 6).copy_from(&(i3 / l));
+            q.fixed_view_mut::<3, 3>(3, 3).copy_from(&(i3 * 0.5));
+            q.fixed_view_mut::<3, 3>(3, 9).copy_from(&(i3 * 0.5));
+            q.fixed_view_mut::<3, 3>(6, 3).copy_from(&(-i3 / l));
+            q.fixed_view_mut::<3, 3>(6, 9).copy_from(&(i3 / l));
+            let qt = q.transpose();
             let c2m = rot.c2(&m);
             let sn = skew(&n);
             let sy = skew(&y);
