@@ -25,7 +25,7 @@ use nalgebra::Vector3;
 
 use crate::hyd::Fluid;
 use crate::model::{
-    Element, EvalContext, Field, LocalContribution, LocalState, Order, OutputSpec, UnknownId, Unknowns,
+    Element, EnergyTerm, EvalContext, Field, LocalContribution, LocalState, Order, OutputSpec, UnknownId, Unknowns,
 };
 
 use super::axis::Axis;
@@ -105,6 +105,25 @@ pub struct CylinderState {
 }
 
 /// Everything `evaluate` needs at one state.
+/// Power terms of a cylinder, W. Its port power (chamber pressure times
+/// chamber row plus node velocity times force row) is
+/// `compression + friction + leakage + end_stop`: the displacement work
+/// `p_A A_A v - p_B A_B v` the chambers give up is the `transfer` the rod
+/// force passes to the structure.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CylinderPower {
+    /// Fluid compression in both chambers, `p_A (V_A/B) dp_A/dt + p_B (V_B/B) dp_B/dt`.
+    pub compression: f64,
+    /// Hydraulic to mechanical, `(A_A p_A - A_B p_B) dx/dt`.
+    pub transfer: f64,
+    /// Seal friction, `F_friction dx/dt` (LuGre: includes the small bristle storage).
+    pub friction: f64,
+    /// Leakage, `p_A Q_out,A + p_B Q_out,B` (internal A -> B and external to tank at gauge 0).
+    pub leakage: f64,
+    /// End-stop cushion, `F_end dx/dt` (its elastic part returns on rebound).
+    pub end_stop: f64,
+}
+
 struct Terms {
     axis: Axis,
     state: CylinderState,
@@ -286,6 +305,21 @@ impl Cylinder {
     }
 
     /// The cylinder at a local state (unknowns in [`Element::unknowns`] order).
+    /// The power terms at a state (see [`CylinderPower`]).
+    pub fn power(&self, s: &LocalState) -> CylinderPower {
+        let t = self.terms(s);
+        let (p_a, p_b) = (s.u[PA], s.u[PB]);
+        let (q_out_a, q_out_b, _) = self.leakage.flows(p_a, p_b);
+        let v = t.state.velocity;
+        CylinderPower {
+            compression: p_a * t.cap_a * s.v[PA] + p_b * t.cap_b * s.v[PB],
+            transfer: t.state.pressure_force * v,
+            friction: t.state.friction_force * v,
+            leakage: p_a * q_out_a + p_b * q_out_b,
+            end_stop: t.state.end_stop_force * v,
+        }
+    }
+
     pub fn state(&self, s: &LocalState) -> CylinderState {
         self.terms(s).state
     }
@@ -468,6 +502,13 @@ impl Element for Cylinder {
         ]
         .into_iter()
         .map(|(n, u)| OutputSpec::new(n, u))
+        .chain([
+            EnergyTerm::CompressionPower.spec(),
+            EnergyTerm::TransferPower.spec(),
+            EnergyTerm::PowerLoss.spec_of("friction"),
+            EnergyTerm::PowerLoss.spec_of("leakage"),
+            EnergyTerm::PowerLoss.spec_of("end_stop"),
+        ])
         .collect()
     }
 
@@ -490,5 +531,7 @@ impl Element for Cylinder {
         for (o, v) in out.iter_mut().zip(values) {
             *o = v;
         }
+        let p = self.power(s);
+        out[values.len()..].copy_from_slice(&[p.compression, p.transfer, p.friction, p.leakage, p.end_stop]);
     }
 }

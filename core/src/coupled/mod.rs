@@ -23,7 +23,7 @@ mod tests;
 #[cfg(test)]
 mod transient_tests;
 
-pub use cylinder::{Cylinder, CylinderConnection, CylinderState, CylinderUnknowns};
+pub use cylinder::{Cylinder, CylinderConnection, CylinderPower, CylinderState, CylinderUnknowns};
 pub use end_stop::{EndStop, EndStopForce};
 pub use error::CylinderError;
 pub use friction::{BristleRate, Friction, SealFriction};

@@ -606,3 +606,25 @@ fn outputs_report_the_state() {
     let ext = 2e-14 * (pa - 1e5) + 3e-14 * (pb - 1e5);
     assert!((get("external_leakage_flow") - ext).abs() < 1e-20);
 }
+
+/// Energy outputs against the residual (model::energy_check): the port
+/// power `p_A R_A + p_B R_B + v . R_nodes` is compression + friction +
+/// leakage + end-stop power for every friction model, at strokes across
+/// both cushions; the displacement work `p A v` of the chamber rows cancels
+/// the pressure-force work of the node rows (seed 000 eq. 114-121). The
+/// terms are algebraic in the state, so the identity holds to rounding.
+#[test]
+fn power_terms_add_up_to_the_port_power() {
+    use crate::model::energy_check::{PortRow, check_power_balance};
+    for friction in [lugre_with_pressure(), tanh_seal(), Friction::None] {
+        let el = full(friction, L0 + 0.2);
+        let n = el.unknowns().len();
+        let b = state_box(n, 0.25, [(-0.1, 0.1); 6]);
+        let mut rows = vec![PortRow::Mechanical; 6];
+        rows.extend([PortRow::Pressure, PortRow::Pressure]);
+        rows.resize(n, PortRow::Internal);
+        let worst = check_power_balance(&el, &Signals::new(), &rows, &b, 16, 7, 1e-9, |_, _, _| {})
+            .unwrap_or_else(|e| panic!("{e}"));
+        assert!(worst < 1e-9);
+    }
+}

@@ -3,7 +3,7 @@
 //! `A = A_leak + A_max r((dp - p_crack) / dp_open)` with the rounded ramp `r`,
 //! flow by the Ellman-Piché law. Unknowns `[p1, p2]`.
 
-use crate::model::{Element, EvalContext, LocalContribution, LocalState, OutputSpec, UnknownId};
+use crate::model::{Element, EnergyTerm, EvalContext, LocalContribution, LocalState, OutputSpec, UnknownId};
 
 use super::error::{HydError, non_negative, positive};
 use super::orifice::OrificeLaw;
@@ -77,9 +77,12 @@ impl Element for CheckValve {
         out.k[(1, 1)] += dq;
     }
     fn output_specs(&self) -> Vec<OutputSpec> {
-        vec![OutputSpec::new("flow", "m3/s")]
+        vec![OutputSpec::new("flow", "m3/s"), EnergyTerm::PowerLoss.spec()]
     }
+    /// Flow, and the power dissipated `(p1 - p2) Q`.
     fn outputs(&self, _ctx: &EvalContext, s: &LocalState, out: &mut [f64]) {
-        out[0] = self.p.flow(s.u[0] - s.u[1]).0;
+        let q = self.p.flow(s.u[0] - s.u[1]).0;
+        out[0] = q;
+        out[1] = (s.u[0] - s.u[1]) * q;
     }
 }

@@ -12,7 +12,7 @@
 //!
 //! Unknowns `[p_P, p_T, p_A, p_B, x, v]`.
 
-use crate::model::{Element, EvalContext, LocalContribution, LocalState, OutputSpec, SignalId, UnknownId};
+use crate::model::{Element, EnergyTerm, EvalContext, LocalContribution, LocalState, OutputSpec, SignalId, UnknownId};
 
 use super::error::{HydError, non_negative, positive};
 use super::orifice::{OpeningCurve, OrificeLaw};
@@ -234,12 +234,17 @@ impl Element for DirectionalValve {
         ["flow_pa", "flow_bt", "flow_pb", "flow_at", "flow_pt"]
             .into_iter()
             .map(|n| OutputSpec::new(n, "m3/s"))
-            .chain([OutputSpec::new("spool", "1")])
+            .chain([OutputSpec::new("spool", "1"), EnergyTerm::PowerLoss.spec()])
             .collect()
     }
+    /// Path flows, spool position, and the power dissipated over all paths,
+    /// `sum (p_from - p_to) Q`.
     fn outputs(&self, _ctx: &EvalContext, s: &LocalState, out: &mut [f64]) {
         let q = self.flows(s);
         out[..5].copy_from_slice(&q);
         out[5] = s.u[X];
+        let mut loss = 0.0;
+        self.paths(s, |_, i, j, q, _, _, _| loss += (s.u[i] - s.u[j]) * q);
+        out[6] = loss;
     }
 }

@@ -39,7 +39,7 @@
 use nalgebra::DMatrix;
 
 use crate::model::{
-    Element, EvalContext, Field, LocalContribution, LocalState, Order, OutputSpec, UnknownId, Unknowns,
+    Element, EnergyTerm, EvalContext, Field, LocalContribution, LocalState, Order, OutputSpec, UnknownId, Unknowns,
 };
 
 use super::error::{HydError, positive};
@@ -291,6 +291,51 @@ impl ModalStateSpace {
     pub fn states(&self) -> usize {
         self.a.nrows()
     }
+
+    /// Weights `W_i` of the stored fluid energy `E = sum W_i x_i^2 / 2`
+    /// (compression plus flow kinetic energy of the line in modal form).
+    ///
+    /// With `V / B = T / Z0` and the window factors `w_i` of the modal input
+    /// gains, the modal equations give `dE/dt = P_a Q_a + P_b Q_b - losses`:
+    /// Q-model `E = (T / 2 Z0) (p0^2 + sum (p_i^2 + rho_i^2 / omega_i^2) / (2 w_i))`,
+    /// P-model `E = (T Z0 / 2) (q0^2 + sum (q_i^2 + phi_i^2 / omega_i^2) / (2 w_i))`,
+    /// PQ-model `E = (T / 4 Z0) sum (P_i^2 + Z0^2 eta_i^2) / w_i`.
+    /// The losses are the mode damping (`eps_i p_i^2 / (2 Z0 w_i)` and
+    /// alike, and `eps q0^2 Z0` of the P-model's flow mode) and the static
+    /// corrections (the `b_n` gains of the Q-model, the `b_1` output term of
+    /// the PQ-model), which the line's loss output takes up.
+    pub fn storage_weights(&self, k: &LineConstants) -> Vec<f64> {
+        let (t, z0) = (k.t, k.z0);
+        let n = self.states();
+        let mut w = vec![0.0; n];
+        match self.model {
+            LineModel::Q | LineModel::P => {
+                let unit = if self.model == LineModel::Q { t / z0 } else { t * z0 };
+                w[0] = unit;
+                for idx in 0..(n - 1) / 2 {
+                    let (x, y) = (1 + 2 * idx, 2 + 2 * idx);
+                    let omega2 = -self.a[(y, x)];
+                    // input gain 2 Z0 w_i (Q) or 2 w_i / Z0 (P) from end a
+                    let win = if self.model == LineModel::Q {
+                        self.b[(x, 0)] / (2.0 * z0)
+                    } else {
+                        self.b[(x, 0)] * z0 / 2.0
+                    };
+                    w[x] = 0.5 * unit / win;
+                    w[y] = 0.5 * unit / (win * omega2);
+                }
+            }
+            LineModel::PQ => {
+                for idx in 0..n / 2 {
+                    // input gain 2 w_i / Z0 of the eta row from end a
+                    let win = self.b[(2 * idx + 1, 0)] * z0 / 2.0;
+                    w[2 * idx] = 0.5 * t / (z0 * win);
+                    w[2 * idx + 1] = 0.5 * t * z0 / win;
+                }
+            }
+        }
+        w
+    }
 }
 
 /// A transmission line between two end nodes, modal model chosen by the
@@ -322,6 +367,8 @@ pub struct TransmissionLine {
     c_nz: Vec<(usize, usize, f64)>,
     /// Local indices of the end flows (orifice ends).
     flow_index: [Option<usize>; 2],
+    /// Weights of the stored fluid energy per modal state ([`ModalStateSpace::storage_weights`]).
+    storage: Vec<f64>,
 }
 
 impl TransmissionLine {
@@ -429,6 +476,7 @@ impl TransmissionLine {
             v
         };
         let (k_nz, c_nz) = (nonzeros(&k), nonzeros(&c));
+        let storage = ss.storage_weights(&consts);
         Ok(Self {
             name,
             ids,
@@ -441,6 +489,7 @@ impl TransmissionLine {
             k_nz,
             c_nz,
             flow_index,
+            storage,
         })
     }
 
@@ -490,6 +539,31 @@ impl TransmissionLine {
         }
         if self.swapped { [q[1], q[0]] } else { q }
     }
+
+    /// Stored fluid energy `sum W_i x_i^2 / 2` and its rate, J and W.
+    fn stored_energy(&self, s: &LocalState) -> (f64, f64) {
+        let x0 = self.ids.len() - self.ss.states();
+        let mut e = 0.0;
+        let mut rate = 0.0;
+        for (i, w) in self.storage.iter().enumerate() {
+            let (x, dx) = (s.u[x0 + i], s.v[x0 + i]);
+            e += 0.5 * w * x * x;
+            rate += w * x * dx;
+        }
+        (e, rate)
+    }
+
+    /// Port power `p_a Q_a + p_b Q_b` with the end node pressures and the
+    /// flows into the line, W.
+    fn port_power(&self, s: &LocalState) -> f64 {
+        let q = self.end_flows(s);
+        let (pa, pb) = if self.swapped {
+            (s.u[1], s.u[0])
+        } else {
+            (s.u[0], s.u[1])
+        };
+        pa * q[0] + pb * q[1]
+    }
 }
 
 impl Element for TransmissionLine {
@@ -518,11 +592,21 @@ impl Element for TransmissionLine {
         }
     }
     fn output_specs(&self) -> Vec<OutputSpec> {
-        vec![OutputSpec::new("flow_a", "m3/s"), OutputSpec::new("flow_b", "m3/s")]
+        vec![
+            OutputSpec::new("flow_a", "m3/s"),
+            OutputSpec::new("flow_b", "m3/s"),
+            EnergyTerm::FluidEnergy.spec(),
+            EnergyTerm::PowerLoss.spec(),
+        ]
     }
+    /// End flows into the line; the stored fluid energy of the modes; the
+    /// power lost in the line, port power minus the rate of stored energy.
     fn outputs(&self, _ctx: &EvalContext, s: &LocalState, out: &mut [f64]) {
         let q = self.end_flows(s);
         out[0] = q[0];
         out[1] = q[1];
+        let (e, rate) = self.stored_energy(s);
+        out[2] = e;
+        out[3] = self.port_power(s) - rate;
     }
 }

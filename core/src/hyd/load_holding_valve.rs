@@ -6,7 +6,7 @@
 //! `A_relief = A_leak + A_max r(m / dp_open)` with the C1 rounded ramp `r`.
 //! The pilot line draws no flow. Unknowns `[p1 (load), p2 (valve side), p_x (pilot)]`.
 
-use crate::model::{Element, EvalContext, LocalContribution, LocalState, OutputSpec, UnknownId};
+use crate::model::{Element, EnergyTerm, EvalContext, LocalContribution, LocalState, OutputSpec, UnknownId};
 
 use super::check_valve::CheckValveParams;
 use super::error::{HydError, non_negative, positive};
@@ -105,9 +105,13 @@ impl Element for LoadHoldingValve {
         }
     }
     fn output_specs(&self) -> Vec<OutputSpec> {
-        vec![OutputSpec::new("flow", "m3/s")]
+        vec![OutputSpec::new("flow", "m3/s"), EnergyTerm::PowerLoss.spec()]
     }
+    /// Net flow load -> valve side, and the power dissipated `(p1 - p2) Q`
+    /// (the pilot port takes no flow).
     fn outputs(&self, _ctx: &EvalContext, s: &LocalState, out: &mut [f64]) {
-        out[0] = self.flow(s).0;
+        let q = self.flow(s).0;
+        out[0] = q;
+        out[1] = (s.u[0] - s.u[1]) * q;
     }
 }

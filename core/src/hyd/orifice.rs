@@ -12,7 +12,7 @@
 //! full-open diameter), so the flow is linear in the opening area `A`:
 //! `Q = A g(dp)`, and a closing valve passes smoothly to zero flow.
 
-use crate::model::{Element, EvalContext, LocalContribution, LocalState, OutputSpec, SignalId, UnknownId};
+use crate::model::{Element, EnergyTerm, EvalContext, LocalContribution, LocalState, OutputSpec, SignalId, UnknownId};
 
 use super::error::{HydError, non_negative, positive};
 use super::fluid::Fluid;
@@ -281,10 +281,13 @@ impl Element for Orifice {
         out.residual[1] -= q;
     }
     fn output_specs(&self) -> Vec<OutputSpec> {
-        vec![OutputSpec::new("flow", "m3/s")]
+        vec![OutputSpec::new("flow", "m3/s"), EnergyTerm::PowerLoss.spec()]
     }
+    /// Flow, and the power dissipated `(p1 - p2) Q`.
     fn outputs(&self, ctx: &EvalContext, s: &LocalState, out: &mut [f64]) {
-        out[0] = self.flow(ctx, s);
+        let q = self.flow(ctx, s);
+        out[0] = q;
+        out[1] = (s.u[0] - s.u[1]) * q;
     }
 }
 
@@ -355,9 +358,21 @@ impl Element for InertialOrifice {
         out.k[(2, 2)] += 2.0 * k * q.abs() / self.volume;
     }
     fn output_specs(&self) -> Vec<OutputSpec> {
-        vec![OutputSpec::new("flow", "m3/s")]
+        vec![
+            OutputSpec::new("flow", "m3/s"),
+            EnergyTerm::PowerLoss.spec(),
+            EnergyTerm::FluidEnergy.spec(),
+        ]
     }
+    /// Flow; the power dissipated by the turbulent drop,
+    /// `rho Q^2 |Q| / (2 Cd^2 A^2)`; the kinetic energy of the fluid plug,
+    /// `rho V Q^2 / (2 A^2)` (eq. 90 times `rho V / A^2` is the plug's
+    /// momentum balance, so port power `dp Q` = loss + d/dt of that energy).
     fn outputs(&self, _ctx: &EvalContext, s: &LocalState, out: &mut [f64]) {
-        out[0] = s.u[2];
+        let q = s.u[2];
+        let a2 = self.area * self.area;
+        out[0] = q;
+        out[1] = self.density * q * q * q.abs() / (2.0 * self.cd * self.cd * a2);
+        out[2] = 0.5 * self.density * self.volume * q * q / a2;
     }
 }

@@ -7,7 +7,7 @@
 //! to zero over `dp_band` (a pressure-compensated pump). The tank is a node
 //! held by `Model::prescribe` at its constant pressure.
 
-use crate::model::{Element, EvalContext, LocalContribution, LocalState, OutputSpec, SignalId, UnknownId};
+use crate::model::{Element, EnergyTerm, EvalContext, LocalContribution, LocalState, OutputSpec, SignalId, UnknownId};
 
 use super::error::{HydError, non_negative, positive};
 use super::smooth::rounded_ramp;
@@ -106,9 +106,12 @@ impl Element for Pump {
         out.k[(1, 1)] -= dq_out;
     }
     fn output_specs(&self) -> Vec<OutputSpec> {
-        vec![OutputSpec::new("flow", "m3/s")]
+        vec![OutputSpec::new("flow", "m3/s"), EnergyTerm::SuppliedPower.spec()]
     }
+    /// Flow, and the hydraulic power delivered `(p_out - p_in) Q`.
     fn outputs(&self, ctx: &EvalContext, s: &LocalState, out: &mut [f64]) {
-        out[0] = self.delivered(ctx, s).0;
+        let q = self.delivered(ctx, s).0;
+        out[0] = q;
+        out[1] = (s.u[1] - s.u[0]) * q;
     }
 }

@@ -11,7 +11,7 @@
 //! Unknowns `[p1, p2, x, v]`; rows: node rows (flow), `dx/dt - v`,
 //! `(m dv/dt + c v + k x - p1 As1 + p2 As2 + F_flow) / k` (spool force balance in m).
 
-use crate::model::{Element, EvalContext, LocalContribution, LocalState, OutputSpec, UnknownId};
+use crate::model::{Element, EnergyTerm, EvalContext, LocalContribution, LocalState, OutputSpec, UnknownId};
 
 use super::error::{HydError, non_negative, positive};
 use super::orifice::OrificeLaw;
@@ -194,11 +194,18 @@ impl Element for ReliefValve {
             kinv * (p.mass * s.v[3] + p.damping * v + p.spring * x - p1 * p.area_inlet + p2 * p.area_outlet + f_flow);
     }
     fn output_specs(&self) -> Vec<OutputSpec> {
-        vec![OutputSpec::new("flow", "m3/s"), OutputSpec::new("spool", "m")]
+        vec![
+            OutputSpec::new("flow", "m3/s"),
+            OutputSpec::new("spool", "m"),
+            EnergyTerm::PowerLoss.spec(),
+        ]
     }
+    /// Flow, spool position, and the power dissipated `(p1 - p2) Q`.
     fn outputs(&self, _ctx: &EvalContext, s: &LocalState, out: &mut [f64]) {
         let (a, _) = self.p.area(s.u[2]);
-        out[0] = self.p.law.flow(s.u[0] - s.u[1], a).0;
+        let q = self.p.law.flow(s.u[0] - s.u[1], a).0;
+        out[0] = q;
         out[1] = s.u[2];
+        out[2] = (s.u[0] - s.u[1]) * q;
     }
 }

@@ -6,7 +6,7 @@
 //! adds the capacitance part for any volume (fixed here; a cylinder chamber
 //! adds its own `dV/dt = A dx/dt` from mechanical unknowns).
 
-use crate::model::{Element, EvalContext, LocalContribution, LocalState, OutputSpec, UnknownId};
+use crate::model::{Element, EnergyTerm, EvalContext, LocalContribution, LocalState, OutputSpec, UnknownId};
 
 use super::error::{HydError, positive};
 use super::fluid::Fluid;
@@ -64,10 +64,12 @@ impl Element for FixedVolume {
         capacitance_terms(&self.fluid, self.volume, 0, s, out);
     }
     fn output_specs(&self) -> Vec<OutputSpec> {
-        vec![OutputSpec::new("pressure", "Pa")]
+        vec![OutputSpec::new("pressure", "Pa"), EnergyTerm::CompressionPower.spec()]
     }
+    /// Pressure, and the rate of compression energy `p (V/B(p)) dp/dt`.
     fn outputs(&self, _ctx: &EvalContext, s: &LocalState, out: &mut [f64]) {
         out[0] = s.u[0];
+        out[1] = s.u[0] * self.volume * self.fluid.compliance(s.u[0]).0 * s.v[0];
     }
 }
 

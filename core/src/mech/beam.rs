@@ -35,7 +35,7 @@ use super::inertia::{rotary_inertia, rotary_inertia_force};
 use super::node::NodeDofs;
 use super::section::SectionProperties;
 use crate::math::so3::{Rotation, skew, tangent};
-use crate::model::{Element, EvalContext, LocalContribution, LocalState, OutputSpec, UnknownId};
+use crate::model::{Element, EnergyTerm, EvalContext, LocalContribution, LocalState, OutputSpec, UnknownId};
 
 pub(crate) type V12 = SVector<f64, 12>;
 pub(crate) type M12 = SMatrix<f64, 12, 12>;
@@ -403,6 +403,11 @@ pub(crate) fn resultant_specs() -> Vec<OutputSpec> {
     ]
 }
 
+/// The energy outputs of a beam after its resultants: strain and kinetic energy.
+pub(crate) fn energy_specs() -> [OutputSpec; 2] {
+    [EnergyTerm::StrainEnergy.spec(), EnergyTerm::KineticEnergy.spec()]
+}
+
 /// A geometrically exact two-node beam.
 #[derive(Clone, Debug)]
 pub struct ReissnerBeam {
@@ -493,10 +498,15 @@ impl Element for ReissnerBeam {
     }
 
     fn output_specs(&self) -> Vec<OutputSpec> {
-        resultant_specs()
+        let mut specs = resultant_specs();
+        specs.extend(energy_specs());
+        specs
     }
 
+    /// Section resultants, then strain and kinetic energy (J).
     fn outputs(&self, _ctx: &EvalContext, state: &LocalState, out: &mut [f64]) {
-        out.copy_from_slice(&self.core.resultants(state.u));
+        out[..6].copy_from_slice(&self.core.resultants(state.u));
+        out[6] = self.core.strain_energy(state.u);
+        out[7] = self.core.kinetic_energy(state.u, state.v);
     }
 }

@@ -10,7 +10,7 @@ use nalgebra::Vector3;
 use super::error::{MechError, finite_vector, non_negative};
 use super::rotated::{rotated_hessian, rotated_jacobian};
 use crate::math::so3::{exp, tangent};
-use crate::model::{Element, EvalContext, LocalContribution, LocalState, SignalId, UnknownId};
+use crate::model::{Element, EnergyTerm, EvalContext, LocalContribution, LocalState, OutputSpec, SignalId, UnknownId};
 
 /// A mass point loaded by gravity.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -143,5 +143,26 @@ impl Element for Gravity {
                 }
             }
         }
+    }
+
+    fn output_specs(&self) -> Vec<OutputSpec> {
+        vec![EnergyTerm::PotentialEnergy.spec()]
+    }
+
+    /// Potential energy `-sum m s(t) g.(u + R z - z)` of the points relative
+    /// to the reference geometry, J (a changing scale `s(t)` does work of its
+    /// own that no element reports).
+    fn outputs(&self, ctx: &EvalContext, state: &LocalState, out: &mut [f64]) {
+        let s = self.scale.map_or(1.0, |id| ctx.signals.value(id, ctx.t));
+        let mut energy = 0.0;
+        for p in &self.points {
+            let mut d = Vector3::new(state.u[p.t[0]], state.u[p.t[1]], state.u[p.t[2]]);
+            if let Some(r) = p.r {
+                let psi = Vector3::new(state.u[r[0]], state.u[r[1]], state.u[r[2]]);
+                d += exp(&psi) * p.offset - p.offset;
+            }
+            energy -= p.mass * s * self.g.dot(&d);
+        }
+        out[0] = energy;
     }
 }

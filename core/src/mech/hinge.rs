@@ -22,7 +22,7 @@ use super::error::{MechError, finite_vector, non_negative, positive};
 use super::node::NodeDofs;
 use super::rotated::{rotated_hessian, rotated_jacobian};
 use crate::math::so3::{exp, tangent};
-use crate::model::{Element, EvalContext, LocalContribution, LocalState, OutputSpec, UnknownId};
+use crate::model::{Element, EnergyTerm, EvalContext, LocalContribution, LocalState, OutputSpec, UnknownId};
 
 /// A hinge between nodes A and B.
 #[derive(Clone, Debug)]
@@ -232,14 +232,22 @@ impl Element for Hinge {
             OutputSpec::new("angle", "rad"),
             OutputSpec::new("tilt", "rad"),
             OutputSpec::new("force", "N"),
+            EnergyTerm::StrainEnergy.spec(),
         ]
     }
 
+    /// Angle about the axis, tilt, bearing force, and the spring energy
+    /// `k_t |gap|^2 / 2 + k_r |R_B a - R_A a|^2 / 2 (+ k_h theta^2 / 2)`, J.
     fn outputs(&self, _ctx: &EvalContext, state: &LocalState, out: &mut [f64]) {
         let s = self.state(state.u);
-        out[0] = Self::angle(&s.q).0;
-        out[1] = (s.q[2] - s.q[1]).norm();
-        out[2] = self.k_translation * (s.d[1] - s.d[0] + self.offset - s.q[0]).norm();
+        let theta = Self::angle(&s.q).0;
+        let gap = (s.d[1] - s.d[0] + self.offset - s.q[0]).norm();
+        let tilt = (s.q[2] - s.q[1]).norm();
+        out[0] = theta;
+        out[1] = tilt;
+        out[2] = self.k_translation * gap;
+        out[3] = 0.5 * (self.k_translation * gap * gap + self.k_tilt * tilt * tilt)
+            + self.k_axial.map_or(0.0, |kh| 0.5 * kh * theta * theta);
     }
 }
 

@@ -9,7 +9,8 @@ use super::error::{MechError, non_negative};
 use super::gravity::GravityPoint;
 use super::inertia::rotary_inertia;
 use super::node::NodeDofs;
-use crate::model::{Element, EvalContext, LocalContribution, LocalState, UnknownId};
+use crate::math::so3::tangent;
+use crate::model::{Element, EnergyTerm, EvalContext, LocalContribution, LocalState, OutputSpec, UnknownId};
 
 /// A rigid body lumped at a node.
 #[derive(Clone, Debug)]
@@ -56,6 +57,15 @@ impl PointMass {
         })
     }
 
+    /// Kinetic energy `m v.v / 2 + W.J W / 2` with the material angular
+    /// velocity `W = T(psi) psi'`, J (local state order of [`Element::unknowns`]).
+    pub fn kinetic_energy(&self, u: &[f64], v: &[f64]) -> f64 {
+        let v3 = |x: &[f64], at: usize| Vector3::new(x[at], x[at + 1], x[at + 2]);
+        let w = tangent(&v3(u, 3)) * v3(v, 3);
+        let vt = v3(v, 0);
+        0.5 * self.mass * vt.dot(&vt) + 0.5 * w.dot(&(self.inertia * w))
+    }
+
     /// The gravity point of this mass.
     pub fn gravity_point(&self) -> GravityPoint {
         GravityPoint::at_node(self.node.translation, self.mass)
@@ -86,5 +96,13 @@ impl Element for PointMass {
                 out.m[(3 + i, 3 + j)] += r.m[(i, j)];
             }
         }
+    }
+
+    fn output_specs(&self) -> Vec<OutputSpec> {
+        vec![EnergyTerm::KineticEnergy.spec()]
+    }
+
+    fn outputs(&self, _ctx: &EvalContext, s: &LocalState, out: &mut [f64]) {
+        out[0] = self.kinetic_energy(s.u, s.v);
     }
 }

@@ -19,7 +19,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::beam::{BeamCore, BeamOrientation, M12, V12, add_local, resultant_specs};
+use super::beam::{BeamCore, BeamOrientation, M12, V12, add_local, energy_specs, resultant_specs};
 use super::error::{MechError, finite_vector};
 use super::gravity::GravityPoint;
 use super::node::NodeDofs;
@@ -211,10 +211,17 @@ impl Element for OffsetBeam {
     }
 
     fn output_specs(&self) -> Vec<OutputSpec> {
-        resultant_specs()
+        let mut specs = resultant_specs();
+        specs.extend(energy_specs());
+        specs
     }
 
+    /// Section resultants, then strain and kinetic energy (J) of the beam
+    /// between the offset ends (the rigid offsets carry no mass).
     fn outputs(&self, _ctx: &EvalContext, state: &LocalState, out: &mut [f64]) {
-        out.copy_from_slice(&self.resultants(state));
+        let (_, [su, sv, _]) = self.slave_state(state);
+        out[..6].copy_from_slice(&self.core.resultants(su.as_slice()));
+        out[6] = self.core.strain_energy(su.as_slice());
+        out[7] = self.core.kinetic_energy(su.as_slice(), sv.as_slice());
     }
 }

@@ -19,7 +19,7 @@ use nalgebra::Vector3;
 
 use super::error::{MechError, finite_vector, non_negative, positive};
 use super::gravity::GravityPoint;
-use crate::model::{Element, EvalContext, LocalContribution, LocalState, OutputSpec, SignalId, UnknownId};
+use crate::model::{Element, EnergyTerm, EvalContext, LocalContribution, LocalState, OutputSpec, SignalId, UnknownId};
 
 /// A two-node rod with controlled unstressed length.
 #[derive(Clone, Debug)]
@@ -132,9 +132,15 @@ impl Element for LengthControlledRod {
             OutputSpec::new("N", "N"),
             OutputSpec::new("length", "m"),
             OutputSpec::new("unstressed_length", "m"),
+            EnergyTerm::StrainEnergy.spec(),
+            EnergyTerm::KineticEnergy.spec(),
         ]
     }
 
+    /// Axial force, length, unstressed length, the strain energy
+    /// `EA Lu e^2 / 2` (J; a changing unstressed length does work of its own
+    /// that no element reports) and the kinetic energy of the consistent
+    /// mass `m (v1.v1 + v1.v2 + v2.v2) / 6` (J).
     fn outputs(&self, ctx: &EvalContext, state: &LocalState, out: &mut [f64]) {
         let lu = self.unstressed(ctx);
         let l = self.chord(state.u).norm();
@@ -142,5 +148,9 @@ impl Element for LengthControlledRod {
         out[0] = self.ea * e * l / lu;
         out[1] = l;
         out[2] = lu;
+        out[3] = 0.5 * self.ea * lu * e * e;
+        let v = state.v;
+        let dot = |i: usize, j: usize| v[i] * v[j] + v[i + 1] * v[j + 1] + v[i + 2] * v[j + 2];
+        out[4] = self.mass / 6.0 * (dot(0, 0) + dot(0, 3) + dot(3, 3));
     }
 }

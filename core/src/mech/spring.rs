@@ -7,7 +7,7 @@ use nalgebra::Vector3;
 
 use super::error::MechError;
 use super::error::non_negative;
-use crate::model::{Element, EvalContext, LocalContribution, LocalState, OutputSpec, UnknownId};
+use crate::model::{Element, EnergyTerm, EvalContext, LocalContribution, LocalState, OutputSpec, UnknownId};
 
 /// A linear spring (and damper) on the relative displacement of two nodes.
 #[derive(Clone, Debug)]
@@ -75,12 +75,22 @@ impl Element for TranslationalSpring {
             OutputSpec::new("Fx", "N"),
             OutputSpec::new("Fy", "N"),
             OutputSpec::new("Fz", "N"),
+            EnergyTerm::StrainEnergy.spec(),
+            EnergyTerm::PowerLoss.spec(),
         ]
     }
 
+    /// Force components, the spring energy `sum k_i d_i^2 / 2` (J) and the
+    /// damper's dissipation `sum c_i (d_i')^2` (W).
     fn outputs(&self, _ctx: &EvalContext, s: &LocalState, out: &mut [f64]) {
+        let (mut energy, mut loss) = (0.0, 0.0);
         for i in 0..3 {
-            out[i] = self.stiffness[i] * (s.u[3 + i] - s.u[i]) + self.damping[i] * (s.v[3 + i] - s.v[i]);
+            let (d, dv) = (s.u[3 + i] - s.u[i], s.v[3 + i] - s.v[i]);
+            out[i] = self.stiffness[i] * d + self.damping[i] * dv;
+            energy += 0.5 * self.stiffness[i] * d * d;
+            loss += self.damping[i] * dv * dv;
         }
+        out[3] = energy;
+        out[4] = loss;
     }
 }

@@ -7,6 +7,8 @@
 
 mod assembly;
 mod element;
+mod energy;
+pub mod energy_check;
 pub mod jacobian_check;
 mod pattern;
 mod signal;
@@ -15,6 +17,7 @@ mod unknown;
 
 pub use assembly::{Assembler, Coefficients};
 pub use element::{Element, EvalContext, LocalContribution, LocalState, OutputSpec};
+pub use energy::EnergyTerm;
 pub use pattern::{NO_SLOT, SparsePattern};
 pub use signal::{Interpolation, Signal, SignalError, SignalId, Signals};
 pub use system::{Model, ModelError, Prescribed};

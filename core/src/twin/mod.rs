@@ -26,6 +26,7 @@
 //!     drive_modes: Vec<(String, DriveMode)>,    // input id -> Valve | Pressure | Stroke | Signal | Scenario
 //!     structure: StructureFrames,               // node names, segments, node positions per output time
 //!     events: Vec<(f64, String)>,               // from the inputs' breakpoints
+//!     energy_balance: Option<EnergyBalance>,    // with RunOptions::energy_balance: supplied, losses, fluid, mechanical, closure
 //!     report, static_newton_iterations, initial_residual_norm, wall_time_s,
 //! }
 //! ```
@@ -34,6 +35,7 @@
 
 mod drive_mode;
 mod duty_cycle;
+mod energy_balance;
 mod equilibrium;
 mod error;
 mod events;
@@ -48,6 +50,7 @@ mod structure_frames;
 
 pub use drive_mode::{DriveMode, drive_modes};
 pub use duty_cycle::{Channel, DutyCycle};
+pub use energy_balance::{EnergyBalance, EnergyEntry, EnergyMeter};
 pub use equilibrium::{Equilibrium, initial_residual, static_equilibrium};
 pub use error::RunError;
 pub use events::input_events;

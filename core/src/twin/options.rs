@@ -11,6 +11,9 @@ pub struct RunOptions {
     pub output_interval_s: Option<f64>,
     /// Wall-clock limit of the whole run (statics and transient).
     pub wall_time_limit: Option<Duration>,
+    /// Collect the energy balance over every accepted step
+    /// ([`super::EnergyBalance`]; the steps taken are the same either way).
+    pub energy_balance: bool,
 }
 
 /// How far a run is, reported after every output row.

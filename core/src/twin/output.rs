@@ -3,6 +3,7 @@
 use crate::solve::SolveReport;
 
 use super::drive_mode::DriveMode;
+use super::energy_balance::EnergyBalance;
 use super::structure_frames::StructureFrames;
 
 /// A named time series, one value per output time.
@@ -65,6 +66,8 @@ pub struct RunOutput {
     pub structure: StructureFrames,
     /// Input events `(time s, text)`, in time order.
     pub events: Vec<(f64, String)>,
+    /// Energy balance over the accepted steps, when the run options ask for it.
+    pub energy_balance: Option<EnergyBalance>,
     /// Transient solver work.
     pub report: SolveReport,
     /// Newton iterations of the static equilibrium.

@@ -4,10 +4,11 @@
 use std::time::Instant;
 
 use crate::machine::Machine;
-use crate::solve::{State, Transient};
+use crate::solve::{Output, State, Transient};
 
 use super::drive_mode::drive_modes;
 use super::duty_cycle::DutyCycle;
+use super::energy_balance::EnergyMeter;
 use super::error::RunError;
 use super::events::input_events;
 use super::hot_spots::hot_spot_stresses;
@@ -75,6 +76,9 @@ pub fn run(
     let times = output_times(t_end, dt);
     let mut solver_options = transient_options(machine, Vec::new());
     solver_options.deadline = deadline;
+    if options.energy_balance {
+        solver_options.output = Output::EveryStep;
+    }
     let mut transient = Transient::new(&machine.model, &start.state, &solver_options)
         .map_err(|e| initial_error(format!("consistent initial rates: {e}")))?;
 
@@ -108,8 +112,13 @@ pub fn run(
         structure.push(machine, state);
     };
     record(&transient.state);
+    let mut meter = options.energy_balance.then(|| EnergyMeter::new(&machine.model));
     for &t in times.iter().skip(1) {
-        transient.run_to(t, |_| {})?;
+        transient.run_to(t, |s| {
+            if let Some(m) = meter.as_mut() {
+                m.record(s);
+            }
+        })?;
         record(&transient.state);
         progress(&RunProgress {
             t_s: t,
@@ -128,6 +137,7 @@ pub fn run(
         drive_modes,
         structure,
         time_s: times,
+        energy_balance: meter.map(|m| m.balance()),
         report: transient.report,
         static_newton_iterations: start.newton_iterations,
         initial_residual_norm: start.residual_norm,

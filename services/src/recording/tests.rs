@@ -277,6 +277,7 @@ fn run_output_maps_quantities_hot_spots_and_events() {
             hot_spot("bottom", vec![-20e6, 30e6, 1e6]),
         ],
         drive_modes: Vec::new(),
+        energy_balance: None,
         structure: StructureFrames {
             node_names: vec!["base".into(), "tip".into()],
             segments: vec![

@@ -33,7 +33,7 @@ fn fig17_circuit_fills_the_a_side_and_returns_to_the_relief_setting() {
     let flows = |s: &State| {
         let out = |e: usize| m.element_outputs(e, s.t, &s.u, &s.v, &s.a);
         let from_tank = out(pump)[0] - out(prv)[0] + out(l4)[1];
-        let into_lines: f64 = lines.iter().map(|&e| out(e).iter().sum::<f64>()).sum();
+        let into_lines: f64 = lines.iter().map(|&e| out(e)[..2].iter().sum::<f64>()).sum();
         (from_tank, into_lines)
     };
     let mut last = (s0.t, flows(&s0));

@@ -5,6 +5,7 @@ mod line_support;
 mod accumulator_gas_law;
 mod closed_circuit_volume_conservation;
 mod element_jacobians;
+mod element_power_balance;
 mod ellman_piche_orifice_continuity;
 mod fig17_circuit_physics;
 mod hagen_poiseuille_line;

@@ -109,6 +109,15 @@ fn second_order_step(t: f64) -> f64 {
     1.0 - (-ZETA * OMEGA * tp).exp() * ((wd * tp).cos() + ZETA / root * (wd * tp).sin())
 }
 
+/// Index of the valve's `command` output.
+fn command_output(m: &Model, e: usize) -> usize {
+    m.elements()[e]
+        .output_specs()
+        .iter()
+        .position(|s| s.name == "command")
+        .unwrap()
+}
+
 /// A step command of 1.5 saturates to 1 and reaches the spool `tau` later:
 /// the spool follows the closed form within 5e-4 (trapezoidal rule, h = 1e-5:
 /// the step enters half a step late, `max|x'| h / 2 = 3e-4`, plus `(omega h)^2` terms).
@@ -117,12 +126,13 @@ fn saturated_delayed_step_follows_the_second_order_closed_form() {
     let (m, x, e) = valve_model(CommandDelay::Shift, 1.5);
     let mut worst: f64 = 0.0;
     let n = m.len();
+    let command = command_output(&m, e);
     solve_transient(&m, &State::zeros(n, 0.0), 0.15, &trapezoidal(1e-5), |s| {
         worst = worst.max((s.u[x.0] - second_order_step(s.t)).abs());
         // the command output reports the saturated, delayed command
         let out = m.element_outputs(e, s.t, &s.u, &s.v, &s.a);
         let expected = if s.t >= T0 + TAU { 1.0 } else { 0.0 };
-        assert!((out[6] - expected).abs() < 1e-12 || (s.t - T0 - TAU).abs() < 1e-9);
+        assert!((out[command] - expected).abs() < 1e-12 || (s.t - T0 - TAU).abs() < 1e-9);
     })
     .unwrap();
     assert!(worst < 5e-4, "worst deviation {worst}");
@@ -141,6 +151,7 @@ fn pade_delays_follow_their_step_responses_and_settle_at_the_command() {
         let n = m.len();
         let mut worst: f64 = 0.0;
         let mut last = 0.0;
+        let command = command_output(&m, e);
         solve_transient(&m, &State::zeros(n, 0.0), 0.2, &trapezoidal(1e-5), |s| {
             let tp = s.t - T0;
             if tp > 1e-4 {
@@ -150,7 +161,7 @@ fn pade_delays_follow_their_step_responses_and_settle_at_the_command() {
                     let r3 = 3f64.sqrt();
                     1.0 - 4.0 * r3 * (-3.0 * tp / TAU).exp() * (r3 * tp / TAU).sin()
                 };
-                let y = m.element_outputs(e, s.t, &s.u, &s.v, &s.a)[6];
+                let y = m.element_outputs(e, s.t, &s.u, &s.v, &s.a)[command];
                 worst = worst.max((y - exact).abs());
             }
             last = s.u[x.0];
