@@ -8,8 +8,8 @@
 //! their truncation error.
 
 use hydrotwin_core::mech::{
-    BeamOrientation, Gravity, GravityPoint, Hinge, LengthControlledRod, NodeDofs, OffsetBeam, PointMass, ReissnerBeam,
-    SectionProperties, TranslationalSpring, add_node,
+    BeamOrientation, Gravity, GravityPoint, Hinge, LengthControlledRod, MomentKind, NodalLoad, NodeDofs, OffsetBeam,
+    PointMass, ReissnerBeam, SectionProperties, TranslationalSpring, add_node,
 };
 use hydrotwin_core::model::energy_check::{PortRow, check_power_balance};
 use hydrotwin_core::model::jacobian_check::StateBox;
@@ -167,4 +167,21 @@ fn gravity_power_is_the_rate_of_its_potential_energy() {
     ];
     let g = Gravity::new("gravity", Vector3::new(0.0, 0.0, -9.81), None, &points).unwrap();
     check(&g, &StateBox::uniform(9, (-1.5, 1.5), (-1.0, 1.0), (-1.0, 1.0)));
+}
+
+/// Nodal loads (spatial and follower moments) supply `-R . v`.
+#[test]
+fn nodal_load_supplies_its_force_and_moment_power() {
+    for kind in [MomentKind::Spatial, MomentKind::Follower] {
+        let load = NodalLoad::new(
+            "load-1",
+            two_nodes()[1],
+            Vector3::new(1.0, -2.0, 3.0),
+            Vector3::new(0.5, 2.0, -1.0),
+            kind,
+            None,
+        )
+        .unwrap();
+        check(&load, &node_box(1));
+    }
 }

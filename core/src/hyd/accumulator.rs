@@ -13,7 +13,7 @@
 //! `tau` = 1 ms, so a start off the gas law or an integration error decays
 //! instead of drifting; the row keeps its own rate, as a first-order state needs).
 
-use crate::model::{Element, EvalContext, LocalContribution, LocalState, OutputSpec, UnknownId};
+use crate::model::{Element, EnergyTerm, EvalContext, LocalContribution, LocalState, OutputSpec, UnknownId};
 
 use super::error::{HydError, non_negative, positive};
 use super::fluid::P_ATM;
@@ -109,10 +109,14 @@ impl Element for Accumulator {
         vec![
             OutputSpec::new("fluid_volume", "m3"),
             OutputSpec::new("gas_pressure", "Pa"),
+            EnergyTerm::CompressionPower.spec_of("gas"),
         ]
     }
+    /// Fluid volume, gas pressure, and the power stored in the gas,
+    /// `p dV_f/dt` (the polytropic gas is lossless).
     fn outputs(&self, _ctx: &EvalContext, s: &LocalState, out: &mut [f64]) {
         out[0] = s.u[1];
         out[1] = self.gas_pressure(s.u[1]);
+        out[2] = s.u[0] * s.v[1];
     }
 }

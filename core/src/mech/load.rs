@@ -9,7 +9,7 @@ use nalgebra::{Matrix3, Vector3};
 use super::error::{MechError, finite_vector};
 use super::node::NodeDofs;
 use crate::math::so3::{c2, exp, skew, tangent};
-use crate::model::{Element, EvalContext, LocalContribution, LocalState, SignalId, UnknownId};
+use crate::model::{Element, EnergyTerm, EvalContext, LocalContribution, LocalState, OutputSpec, SignalId, UnknownId};
 
 /// How a nodal moment follows the node.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -88,5 +88,17 @@ impl Element for NodalLoad {
                 out.k[(3 + i, 3 + j)] -= kk[(i, j)] * s;
             }
         }
+    }
+
+    fn output_specs(&self) -> Vec<OutputSpec> {
+        vec![EnergyTerm::SuppliedPower.spec()]
+    }
+
+    /// The power the load puts in, `f . v + m . (T psi')` in the conjugate
+    /// form of its own residual rows (`-R . v`), W.
+    fn outputs(&self, ctx: &EvalContext, state: &LocalState, out: &mut [f64]) {
+        let mut local = LocalContribution::new(self.ids.len());
+        self.evaluate(ctx, state, &mut local);
+        out[0] = -(0..self.ids.len()).map(|i| local.residual[i] * state.v[i]).sum::<f64>();
     }
 }

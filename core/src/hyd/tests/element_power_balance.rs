@@ -7,6 +7,7 @@
 //! Algebraic identities hold to rounding (1e-9); energy rates by central
 //! differences to their truncation error (1e-6).
 
+use crate::hyd::accumulator::Accumulator;
 use crate::hyd::check_valve::{CheckValve, CheckValveParams};
 use crate::hyd::directional_valve::{Centre, DirectionalValve, DirectionalValveParams, PortOpenings};
 use crate::hyd::fluid::Fluid;
@@ -36,7 +37,8 @@ fn check(e: &dyn Element, signals: &Signals, rows: &[PortRow], sb: &StateBox, to
 }
 
 /// Pump (`(p_out - p_in) Q` supplied, leakage included), orifice and check
-/// valve (`dp Q` lost), fixed volume (`p (V/B) dp/dt`).
+/// valve (`dp Q` lost), accumulator gas (`p dV_f/dt` stored), fixed volume
+/// (`p (V/B) dp/dt`).
 #[test]
 fn pump_orifice_check_valve_and_volume_powers_match_the_port_power() {
     let i = ids(2);
@@ -57,6 +59,11 @@ fn pump_orifice_check_valve_and_volume_powers_match_the_port_power() {
     let cv = CheckValve::new("cv", i[0], i[1], params).unwrap();
     let sb = StateBox::uniform(2, (-1e6, 1e6), (0.0, 0.0), (0.0, 0.0));
     check(&cv, &Signals::new(), &[Pressure, Pressure], &sb, 1e-9);
+    let acc = Accumulator::new("acc", i[0], i[1], 1e-3, 5e6, 1.4).unwrap();
+    let mut sb = StateBox::uniform(2, (2e6, 2e7), (-1e8, 1e8), (0.0, 0.0));
+    sb.u[1] = (0.0, 8e-4);
+    sb.v[1] = (-1e-3, 1e-3);
+    check(&acc, &Signals::new(), &[Pressure, Internal], &sb, 1e-9);
     let vol = FixedVolume::new("v", i[0], 2e-4, Fluid::seed000_table1()).unwrap();
     let sb = StateBox::uniform(1, (0.0, 2e7), (-1e9, 1e9), (0.0, 0.0));
     check(&vol, &Signals::new(), &[Pressure], &sb, 1e-9);
