@@ -14,7 +14,8 @@ use super::hydraulics::{ComponentSpec, FluidSpec};
 use super::sensor::Sensor;
 use super::structure::{SectionSpec, ShapeSpec, StructuralElementSpec};
 use crate::coupled::{
-    Cylinder, CylinderConnection, CylinderGeometry, Friction, LimitSwitch, LuGreFriction, SwitchWindow, TanhFriction,
+    Cylinder, CylinderConnection, CylinderGeometry, EndStop, Friction, LimitSwitch, LuGreFriction, SwitchWindow,
+    TanhFriction,
 };
 use crate::hyd::orifice::{OrificeLaw, RE_TRANSITION};
 use crate::hyd::smooth::OpeningTable;
@@ -24,13 +25,13 @@ use crate::hyd::{
     LoadHoldingValve, Opening, OpeningCurve, Orifice, PilotReliefParams, PortOpenings, PressureLimit,
     ProportionalValve, Pump, PumpFlow, ReliefValve, ReliefValveParams, SpoolResponse, TransmissionLine,
 };
-use crate::mech::SlidingJoint;
 use crate::mech::reduced::{CraigBampton, ReducedBody, add_modal_unknowns};
 use crate::mech::{
     BeamOrientation, Gravity, GravityPoint, Hinge, LengthControlledRod, Material, MechError, MomentKind, NodalLoad,
     NodeDofs, OffsetBeam, PointMass, ReissnerBeam, SectionProperties, SectionShape, ShapedSection, TranslationalSpring,
     add_node,
 };
+use crate::mech::{SlideFollower, SlidingJoint};
 use crate::model::{Element, Field, Model, Order, Prescribed, Signal, SignalId, UnknownId};
 use crate::solve::State;
 use crate::stress::HotSpot;
@@ -859,7 +860,16 @@ impl Builder<'_> {
             pressure_b: pb,
             bristle,
         };
+        let end_stop = c.end_stop.as_ref().map(|e| EndStop {
+            stiffness: e.stiffness_n_m,
+            damping: e.damping_n_s_m,
+            transition: e.transition_mm * 1e-3,
+        });
         let cylinder = Cylinder::new(c.id.clone(), geometry, friction, *fluid, connection)
+            .and_then(|x| match end_stop {
+                Some(e) => x.with_end_stop(e),
+                None => Ok(x),
+            })
             .map(|x| Box::new(x) as Box<dyn Element>)
             .map_err(|e| e.to_string());
         self.add(location, cylinder);
@@ -1401,6 +1411,7 @@ impl Builder<'_> {
 
     fn sliding_joints(&mut self) {
         let d = self.d;
+        let mut slides: HashMap<&str, UnknownId> = HashMap::new();
         for (i, j) in d.sliding_joints.iter().enumerate() {
             let location = format!("sliding_joints[{i}] ({})", j.id);
             let (a, b) = self.node_pair(&location, &j.nodes);
@@ -1427,12 +1438,47 @@ impl Builder<'_> {
             )
             .map(|x| Box::new(x) as Box<dyn Element>)
             .map_err(|e| e.to_string());
-            if self.add(&location, joint).is_some()
-                && let Some(s) = signal
-                && let Err(e) = self.model.prescribe(slide, Prescribed::Signal(s))
-            {
-                self.faults.push(location, e.to_string());
+            if self.add(&location, joint).is_some() {
+                slides.insert(j.id.as_str(), slide);
+                if let Some(s) = signal
+                    && let Err(e) = self.model.prescribe(slide, Prescribed::Signal(s))
+                {
+                    self.faults.push(location, e.to_string());
+                }
             }
+        }
+        for (i, j) in d.sliding_joints.iter().enumerate() {
+            let Some(leader) = &j.follows else { continue };
+            let location = format!("sliding_joints[{i}] ({})", j.id);
+            if j.slide.is_some() {
+                self.faults
+                    .push(&location, "a joint cannot both follow another joint and a slide input");
+                continue;
+            }
+            if leader == &j.id {
+                self.faults.push(&location, "a joint cannot follow itself");
+                continue;
+            }
+            let Some(&lead) = slides.get(leader.as_str()) else {
+                self.faults.push(
+                    &location,
+                    format!("follows refers to sliding joint \"{leader}\", which does not exist"),
+                );
+                continue;
+            };
+            let Some(&own) = slides.get(j.id.as_str()) else {
+                continue;
+            };
+            let follower = SlideFollower::new(
+                format!("{}.follow", j.id),
+                lead,
+                own,
+                j.follow_stiffness_n_m,
+                j.follow_ratio,
+            )
+            .map(|x| Box::new(x) as Box<dyn Element>)
+            .map_err(|e| e.to_string());
+            self.add(&location, follower);
         }
     }
 }

@@ -48,6 +48,11 @@ pub const BUILTINS: &[Builtin] = &[
         summary: "seed 001 hooklift: flexible middle frame, two cylinders on opposite sides, load holding valve, regenerative fast loading switched by limit switches",
         text: include_str!("../../machines/hooklift.toml"),
     },
+    Builtin {
+        name: "forwarder-loader",
+        summary: "seed 003 forwarder loader: slew, lift, tilt through a four-bar linkage, two telescopic extensions, four proportional valves with spool dynamics, hoses, tanh friction and end stops",
+        text: include_str!("../../machines/forwarder-loader.toml"),
+    },
 ];
 
 /// The built-in machine of that name.

@@ -141,6 +141,25 @@ pub struct SlidingJointSpec {
     /// Input id prescribing the slide coordinate (m after unit conversion); absent: free.
     #[serde(default)]
     pub slide: Option<String>,
+    /// Id of another sliding joint whose slide this one follows (seed 003:
+    /// extension 2 moves out of extension 1 as extension 1 moves out of the
+    /// boom); absent: free or `slide`-driven.
+    #[serde(default)]
+    pub follows: Option<String>,
+    /// Ratio of this joint's slide to the leader's (with `follows`).
+    #[serde(default = "one")]
+    pub follow_ratio: f64,
+    /// Penalty stiffness tying the slides (with `follows`), N/m.
+    #[serde(default = "default_follow_stiffness")]
+    pub follow_stiffness_n_m: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+fn default_follow_stiffness() -> f64 {
+    1e8
 }
 
 /// A limit switch on a cylinder's stroke (seed 001 ch. 4: limit switches

@@ -79,6 +79,28 @@ pub struct CylinderSpec {
     /// Seal friction (default none).
     #[serde(default = "no_friction")]
     pub friction: FrictionSpec,
+    /// End-stop cushion beyond both stroke ends (seed 003 end collision
+    /// model); absent: none.
+    #[serde(default)]
+    pub end_stop: Option<EndStopSpec>,
+}
+
+/// End-stop cushion of a cylinder (seed 003 end collision model
+/// `F = K_end d + b_end d_dot` for a penetration `d` past a stroke end).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct EndStopSpec {
+    /// Contact stiffness K_end, N/m.
+    pub stiffness_n_m: f64,
+    /// Contact damping b_end, N s/m.
+    pub damping_n_s_m: f64,
+    /// Penetration over which stiffness and damping blend in, mm.
+    #[serde(default = "default_transition_mm")]
+    pub transition_mm: f64,
+}
+
+fn default_transition_mm() -> f64 {
+    1.0
 }
 
 fn no_friction() -> FrictionSpec {

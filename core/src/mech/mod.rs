@@ -17,6 +17,7 @@ pub mod reduced;
 mod rod;
 pub mod rotated;
 pub mod section;
+mod slide_follower;
 mod sliding_joint;
 mod spring;
 
@@ -30,5 +31,6 @@ pub use node::{NodeDofs, add_node};
 pub use offset_beam::OffsetBeam;
 pub use rod::LengthControlledRod;
 pub use section::{Material, SectionGeometry, SectionPoint, SectionProperties, SectionShape, ShapedSection};
+pub use slide_follower::SlideFollower;
 pub use sliding_joint::SlidingJoint;
 pub use spring::TranslationalSpring;
