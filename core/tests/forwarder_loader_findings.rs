@@ -221,7 +221,7 @@ fn extension_2_follows_extension_1() {
 #[test]
 fn end_stop_stops_the_extension_within_the_cushion() {
     let (aa, ab) = (area(0.09), area(0.09) - area(0.05));
-    let (k_end, delta, stroke) = (5e7, 2e-3, 0.6);
+    let (k_end, delta, stroke) = (5e7, 5e-3, 0.6);
     let w = rows(12.9, 13.4);
     let x = series("extension_stroke_mm");
     let v = series("extension_velocity_mm_s");
