@@ -313,3 +313,45 @@ fn four_bar_tilt_follows_the_closed_form_linkage() {
     );
     assert!(range.1 - range.0 > 10f64.to_radians(), "tilt range {range:?} rad");
 }
+
+/// Every hot spot (EN 1993-1-9 details at the boom roots, the pillar base
+/// and the cylinder lugs) reports a finite stress history that the duty
+/// cycle cycles by more than 1 MPa (the crane's own weight and the moves).
+#[test]
+fn hot_spots_report_cycled_weld_stresses() {
+    let out = forwarder();
+    assert_eq!(out.hot_spots.len(), 7);
+    for h in &out.hot_spots {
+        assert!(h.curve.starts_with("en1993:"), "{}: {}", h.name, h.curve);
+        assert!(h.stress_pa.iter().all(|s| s.is_finite()), "{}", h.name);
+        let (lo, hi) = h
+            .stress_pa
+            .iter()
+            .fold((f64::MAX, f64::MIN), |(a, b), &s| (a.min(s), b.max(s)));
+        assert!(hi - lo > 1e6, "{}: range {} Pa", h.name, hi - lo);
+    }
+}
+
+/// Bad input names the element and the field: a follower of an unknown
+/// joint, a joint following itself or both following and slide-driven, and
+/// a non-positive end-stop stiffness.
+#[test]
+fn machine_file_faults_name_the_joint_and_the_cylinder() {
+    let text = builtin::find("forwarder-loader").unwrap().text;
+    let build = |t: &str| hydrotwin_core::machine::Machine::from_text(t, hydrotwin_core::machine::Format::Toml);
+    let unknown = text.replace("follows = \"extension-1\"", "follows = \"extension-9\"");
+    let e = build(&unknown).err().expect("unknown leader").to_string();
+    assert!(e.contains("extension-2") && e.contains("extension-9"), "{e}");
+    let itself = text.replace("follows = \"extension-1\"", "follows = \"extension-2\"");
+    let e = build(&itself).err().expect("self follower").to_string();
+    assert!(e.contains("cannot follow itself"), "{e}");
+    let both = text.replace(
+        "follows = \"extension-1\"",
+        "follows = \"extension-1\"\nslide = \"joy_ext\"",
+    );
+    let e = build(&both).err().expect("follower and slide").to_string();
+    assert!(e.contains("extension-2") && e.contains("slide"), "{e}");
+    let stiff = text.replacen("stiffness_n_m = 5.0e7", "stiffness_n_m = -1.0", 1);
+    let e = build(&stiff).err().expect("negative end stop").to_string();
+    assert!(e.contains("slew-1") && e.contains("end_stop"), "{e}");
+}
