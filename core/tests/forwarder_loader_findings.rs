@@ -338,20 +338,26 @@ fn hot_spots_report_cycled_weld_stresses() {
 #[test]
 fn machine_file_faults_name_the_joint_and_the_cylinder() {
     let text = builtin::find("forwarder-loader").unwrap().text;
-    let build = |t: &str| hydrotwin_core::machine::Machine::from_text(t, hydrotwin_core::machine::Format::Toml);
+    let fault = |t: &str, case: &str| match hydrotwin_core::machine::Machine::from_text(
+        t,
+        hydrotwin_core::machine::Format::Toml,
+    ) {
+        Ok(_) => panic!("{case}: the machine was accepted"),
+        Err(e) => e.to_string(),
+    };
     let unknown = text.replace("follows = \"extension-1\"", "follows = \"extension-9\"");
-    let e = build(&unknown).err().expect("unknown leader").to_string();
+    let e = fault(&unknown, "unknown leader");
     assert!(e.contains("extension-2") && e.contains("extension-9"), "{e}");
     let itself = text.replace("follows = \"extension-1\"", "follows = \"extension-2\"");
-    let e = build(&itself).err().expect("self follower").to_string();
+    let e = fault(&itself, "self follower");
     assert!(e.contains("cannot follow itself"), "{e}");
     let both = text.replace(
         "follows = \"extension-1\"",
         "follows = \"extension-1\"\nslide = \"joy_ext\"",
     );
-    let e = build(&both).err().expect("follower and slide").to_string();
+    let e = fault(&both, "follower and slide");
     assert!(e.contains("extension-2") && e.contains("slide"), "{e}");
     let stiff = text.replacen("stiffness_n_m = 5.0e7", "stiffness_n_m = -1.0", 1);
-    let e = build(&stiff).err().expect("negative end stop").to_string();
+    let e = fault(&stiff, "negative end stop");
     assert!(e.contains("slew-1") && e.contains("end_stop"), "{e}");
 }
