@@ -53,6 +53,11 @@ pub const BUILTINS: &[Builtin] = &[
         summary: "hooklift with the middle frame as a Craig-Bampton reduced flexible body (seed 001 ch. 2.2) on its joints, cylinder pins and hook arm",
         text: include_str!("../../machines/hooklift-reduced.toml"),
     },
+    Builtin {
+        name: "forwarder-loader",
+        summary: "seed 003 forwarder loader: slew, lift, tilt through a four-bar linkage, two telescopic extensions, four proportional valves with spool dynamics, hoses, tanh friction and end stops",
+        text: include_str!("../../machines/forwarder-loader.toml"),
+    },
 ];
 
 /// The built-in machine of that name.
