@@ -948,6 +948,10 @@ const REPLAYS: &[Replay] = &[
         machine: "hooklift-reduced",
         duty_cycle: "hooklift-duty-1.csv",
     },
+    Replay {
+        machine: "forwarder-loader",
+        duty_cycle: "forwarder-loader-duty-1.csv",
+    },
 ];
 
 /// Every row of [`REPLAYS`] through the real server: the stored hot-spot

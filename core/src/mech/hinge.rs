@@ -213,7 +213,10 @@ impl Hinge {
             1 => (6, Matrix3::identity()),
             _ => {
                 let (node, z) = &vs[b - 2];
-                (6 * node + 3, rotated_jacobian(&s.rotations.r[*node], &s.rotations.t[*node], z))
+                (
+                    6 * node + 3,
+                    rotated_jacobian(&s.rotations.r[*node], &s.rotations.t[*node], z),
+                )
             }
         })
     }
@@ -254,7 +257,13 @@ impl Element for Hinge {
         for (k, (node, z)) in self.vectors().iter().enumerate() {
             let lam = e.g[2 + k];
             if lam.norm() > 0.0 {
-                let geo = rotated_hessian(&s.rotations.psi[*node], &s.rotations.r[*node], &s.rotations.t[*node], z, &lam);
+                let geo = rotated_hessian(
+                    &s.rotations.psi[*node],
+                    &s.rotations.r[*node],
+                    &s.rotations.t[*node],
+                    z,
+                    &lam,
+                );
                 let at = 6 * node + 3;
                 let mut v = out.k.fixed_view_mut::<3, 3>(at, at);
                 v += geo;

@@ -33,8 +33,15 @@ impl DutyCycleFile {
             ));
         }
         let raw = table.complete_column(0)?;
-        let t0 = if first == "t" { raw[0] } else { 0.0 };
-        let time_s: Vec<f64> = raw.iter().map(|t| t - t0).collect();
+        // Epoch seconds as f64 resolve only ~2.4e-7 s at today's dates, so the
+        // offsets from the first sample are rounded to the microsecond: a
+        // 100 Hz file then gives exactly the times of its decimal offsets
+        // (0.01, 0.02, ...), not breakpoints scattered by rounding noise.
+        let time_s: Vec<f64> = if first == "t" {
+            raw.iter().map(|t| ((t - raw[0]) * 1e6).round() / 1e6).collect()
+        } else {
+            raw
+        };
         for (i, w) in time_s.windows(2).enumerate() {
             if w[1] <= w[0] {
                 return Err(fault(
