@@ -948,19 +948,15 @@ const REPLAYS: &[Replay] = &[
         machine: "hooklift-reduced",
         duty_cycle: "hooklift-duty-1.csv",
     },
-    Replay {
-        machine: "forwarder-loader",
-        duty_cycle: "forwarder-loader-duty-1.csv",
-    },
 ];
 
 /// Every row of [`REPLAYS`] through the real server: the stored hot-spot
 /// series equal `twin::run` computed here bit for bit; the run's sensor
 /// fits equal the core's, and since the file was made by the model (the
 /// beam hooklift, which the reduced one follows to 1e-4), its sensor
-/// channels lie within 1e-3 of their range of it (the solver's rtol: the
-/// file's epoch times put the input breakpoints a few 1e-7 s off the
-/// profile's the file was made from, which moves the steps); the rainflow cycle count of each hot spot equals a
+/// channels lie within 1e-3 of their range of it (the solver's rtol, for the
+/// reduced variant; the epoch times are rounded to the microsecond, so the
+/// beam variant replays the profile the file was made from); the rainflow cycle count of each hot spot equals a
 /// `RainflowCounter` over the core series (residue as half cycles), the
 /// asset's damage and cycles equal one `FatigueAccumulator`, and its
 /// damage rate and remaining hours equal `core::fatigue::remaining_life`

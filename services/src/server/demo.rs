@@ -12,16 +12,8 @@ use crate::store::{NewAsset, NewDutyCycle, StoreError};
 /// Name of the demo tenant.
 pub const DEMO_TENANT: &str = "demo";
 
-/// The recorded duty cycles of the demo, by machine-name prefix (made by
-/// running each machine, see tests/data/README.md).
-const DEMO_DUTY_CYCLES: &[(&str, &str)] = &[
-    ("cmm-lift", include_str!("../../../tests/data/cmm-lift-duty-1.csv")),
-    ("hooklift", include_str!("../../../tests/data/hooklift-duty-1.csv")),
-    (
-        "forwarder-loader",
-        include_str!("../../../tests/data/forwarder-loader-duty-1.csv"),
-    ),
-];
+/// The recorded duty cycle of the demo (made by running cmm-lift, see tests/data/README.md).
+const DEMO_DUTY_CYCLE: &str = include_str!("../../../tests/data/cmm-lift-duty-1.csv");
 
 /// Seeds the demo (assets only once) and returns a new demo key.
 pub async fn seed_demo(state: &AppState) -> Result<String, StoreError> {
@@ -29,6 +21,7 @@ pub async fn seed_demo(state: &AppState) -> Result<String, StoreError> {
     if !state.store.assets(&tenant.id).await?.is_empty() {
         return Ok(key);
     }
+    let parsed = parse_csv(DEMO_DUTY_CYCLE.as_bytes()).map_err(|e| StoreError::corrupt("demo duty cycle", e))?;
     for (k, b) in builtin::BUILTINS.iter().enumerate() {
         let asset = state
             .store
@@ -47,10 +40,6 @@ pub async fn seed_demo(state: &AppState) -> Result<String, StoreError> {
         let Some(text) = resolve_machine(&state.store, &tenant.id, b.name).await? else {
             continue;
         };
-        let Some((_, csv)) = DEMO_DUTY_CYCLES.iter().find(|(prefix, _)| b.name.starts_with(prefix)) else {
-            continue;
-        };
-        let parsed = parse_csv(csv.as_bytes()).map_err(|e| StoreError::corrupt("demo duty cycle", e))?;
         let duty = parsed.duty.clone();
         let fits = tokio::task::spawn_blocking(move || {
             text.build()
