@@ -946,17 +946,16 @@ const REPLAYS: &[Replay] = &[
     },
     Replay {
         machine: "hooklift-reduced",
-        duty_cycle: "hooklift-duty-1.csv",
+        duty_cycle: "hooklift-reduced-duty-1.csv",
     },
 ];
 
 /// Every row of [`REPLAYS`] through the real server: the stored hot-spot
 /// series equal `twin::run` computed here bit for bit; the run's sensor
-/// fits equal the core's, and since the file was made by the model (the
-/// beam hooklift, which the reduced one follows to 1e-4), its sensor
-/// channels lie within 1e-3 of their range of it (the solver's rtol, for the
-/// reduced variant; the epoch times are rounded to the microsecond, so the
-/// beam variant replays the profile the file was made from); the rainflow cycle count of each hot spot equals a
+/// fits equal the core's, and since each file was made by its own machine
+/// (the epoch times are rounded to the microsecond, so a replay sees the
+/// profile the file was made from), its sensor channels lie within 1e-3 of
+/// their range of it; the rainflow cycle count of each hot spot equals a
 /// `RainflowCounter` over the core series (residue as half cycles), the
 /// asset's damage and cycles equal one `FatigueAccumulator`, and its
 /// damage rate and remaining hours equal `core::fatigue::remaining_life`
