@@ -5,7 +5,8 @@
 //! damage point per hot spot), and each hot spot's damage must equal one
 //! `core::fatigue` count over the asset's whole history concatenated in
 //! duty-cycle time order, although the uploads arrive out of order and the
-//! two pools count the asset's runs concurrently.
+//! two pools count the asset's runs concurrently. A worker that loses its
+//! lease mid-run stops its simulation and keeps nothing.
 
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
@@ -14,9 +15,9 @@ use std::time::{Duration, Instant};
 
 use hydrotwin_core::fatigue::{DamageModel, FatigueAccumulator, catalogue};
 use hydrotwin_core::machine::builtin;
-use hydrotwin_core::twin::{self, DutyCycle, RunOptions, RunOutput};
-use hydrotwin_service::jobs::{HYSTERESIS_MPA, Jobs, Metrics, RunLimits};
-use hydrotwin_service::store::{NewAsset, NewDutyCycle, RunStatus, Store, new_id};
+use hydrotwin_core::twin::{self, CancelFlag, DutyCycle, RunOptions, RunOutput};
+use hydrotwin_service::jobs::{HYSTERESIS_MPA, Jobs, Metrics, RunLimits, RunOutcome, execute_run};
+use hydrotwin_service::store::{Lease, NewAsset, NewDutyCycle, RunStatus, Store, new_id};
 use hydrotwin_service::telemetry::{DutyCycleFile, read_table};
 use tokio::sync::watch;
 
@@ -198,4 +199,100 @@ async fn two_pools_on_one_postgres_database_run_each_upload_once_and_count_fatig
         return;
     };
     two_pools_process_uploads_once(&fresh_postgres_database(&url).await).await;
+}
+
+/// A worker whose lease is taken away mid-run (here released as another
+/// replica's expiry sweep would, then claimed by a second worker) stops its
+/// simulation at the next lease renewal instead of running the duty cycle to
+/// its end: `execute_run` answers `Cancelled` at a simulation time well
+/// before the 20 s end, keeps nothing, and the second worker's attempt is
+/// the only one counted (one damage point per hot spot, equal to one count
+/// of the duty cycle).
+#[tokio::test(flavor = "multi_thread", worker_threads = 4)]
+async fn a_lost_lease_stops_the_simulation_and_only_the_new_holder_counts() {
+    let dir = std::env::temp_dir().join(format!("hydrotwin-lease-loss-{}", new_id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let store = Store::open(&format!("sqlite://{}", dir.join("lease.db").display()))
+        .await
+        .unwrap();
+    let tenant = store.ensure_tenant("acme").await.unwrap();
+    let asset = store
+        .create_asset(
+            &tenant.id,
+            &NewAsset {
+                machine: "cmm-lift".into(),
+                serial: "SN-1".into(),
+                commissioned: "2026-01-01".into(),
+                prior_damage: 0.0,
+                allowed_damage: 1.0,
+                hours_per_day: 8.0,
+            },
+        )
+        .await
+        .unwrap();
+    // the first 20 s of the 60 s duty cycle
+    let mut recorded = duty(&data("cmm-lift-duty-60s.csv"));
+    let n = recorded.time_s.iter().take_while(|t| **t <= 20.0).count();
+    recorded.time_s.truncate(n);
+    recorded.channels.iter_mut().for_each(|c| c.values.truncate(n));
+    let (run, _) = store
+        .accept_duty_cycle(&NewDutyCycle {
+            tenant: &tenant.id,
+            asset: &asset.id,
+            start_s: START_S,
+            duty: &recorded,
+            idempotency_key: None,
+        })
+        .await
+        .unwrap();
+    let first = Lease::for_this_process(Duration::from_millis(300));
+    assert_eq!(
+        store.claim_next_run(&first).await.unwrap().as_deref(),
+        Some(run.as_str())
+    );
+    let attempt = {
+        let (store, run, first) = (store.clone(), run.clone(), first.clone());
+        tokio::spawn(async move {
+            execute_run(&store, &run, RunLimits { wall_time: None }, &first, &CancelFlag::new()).await
+        })
+    };
+    let started = Instant::now();
+    while store.run_by_id(&run).await.unwrap().unwrap().progress <= 0.0 {
+        assert!(
+            started.elapsed() < Duration::from_secs(60),
+            "the run never made progress"
+        );
+        tokio::time::sleep(Duration::from_millis(10)).await;
+    }
+    assert_eq!(store.release_claims(&first.worker).await.unwrap(), 1);
+    let second = Lease::for_this_process(Duration::from_secs(30));
+    assert_eq!(
+        store.claim_next_run(&second).await.unwrap().as_deref(),
+        Some(run.as_str())
+    );
+
+    match attempt.await.unwrap() {
+        RunOutcome::Cancelled { t_s } => assert!(t_s > 0.0 && t_s < 10.0, "stopped at t = {t_s} s of 20 s"),
+        other => panic!("the first worker should stop early, got {other:?}"),
+    }
+    assert_eq!(
+        execute_run(&store, &run, RunLimits { wall_time: None }, &second, &CancelFlag::new()).await,
+        RunOutcome::Done
+    );
+    let r = store.run_by_id(&run).await.unwrap().unwrap();
+    assert_eq!((r.status, r.attempts), (RunStatus::Done, 2));
+    let core = core_run(&recorded);
+    let history = store.damage_history(&asset.id).await.unwrap();
+    assert_eq!(history.len(), core.hot_spots.len(), "one damage point per hot spot");
+    let rows = store.fatigue_rows(&asset.id).await.unwrap();
+    for h in &core.hot_spots {
+        let model = DamageModel::plain(catalogue::curve(&h.curve).unwrap());
+        let mut acc = FatigueAccumulator::new(model, HYSTERESIS_MPA).unwrap();
+        acc.feed(&h.stress_pa.iter().map(|s| s * 1e-6).collect::<Vec<_>>())
+            .unwrap();
+        let row = rows.iter().find(|r| r.hot_spot == h.name).unwrap();
+        assert_eq!(row.damage, acc.report().unwrap().damage(), "{}", h.name);
+    }
+    store.close().await;
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -81,6 +81,11 @@ impl Server {
 
     /// Starts the service and returns the first `lines` lines it prints.
     fn start_printing(database: &str, extra: &[&str], lines: usize) -> (Server, Vec<String>) {
+        Self::start_with_log(database, extra, lines, Stdio::null())
+    }
+
+    /// Starts the service with its log (stderr) going to `log`.
+    fn start_with_log(database: &str, extra: &[&str], lines: usize, log: Stdio) -> (Server, Vec<String>) {
         let mut child = Command::new(BIN)
             .args([
                 "serve",
@@ -93,7 +98,7 @@ impl Server {
             ])
             .args(extra)
             .stdout(Stdio::piped())
-            .stderr(Stdio::null())
+            .stderr(log)
             .spawn()
             .expect("hydrotwin serve starts");
         let mut reader = BufReader::new(child.stdout.take().unwrap());
@@ -114,6 +119,14 @@ impl Server {
     fn kill9(mut self) {
         let _ = self.child.kill();
         let _ = self.child.wait();
+    }
+
+    /// SIGTERM (graceful shutdown), then waits for the process to exit.
+    fn terminate(mut self) -> std::process::ExitStatus {
+        let pid = self.child.id().to_string();
+        let sent = Command::new("kill").args(["-TERM", &pid]).status().unwrap();
+        assert!(sent.success(), "kill -TERM {pid}");
+        self.child.wait().unwrap()
     }
 }
 
@@ -609,6 +622,78 @@ fn killed_mid_run_completes_exactly_once_on(db: &str) {
     }
 }
 
+/// Graceful shutdown (SIGTERM) with a run in flight: the service stops the
+/// simulation within one output row instead of finishing it (its log names
+/// the simulation time it stopped at, well before the duty cycle's 20 s
+/// end), keeps nothing of the attempt, queues the run again and exits with
+/// success; a restart runs it to done, counted once.
+#[test]
+fn graceful_shutdown_stops_the_run_in_flight_and_queues_it_again() {
+    let dir = TempDir::new("sigterm");
+    let db = dir.database();
+    let key = create_key(&db, "acme");
+    let log_path = dir.0.join("serve.log");
+    let log = std::fs::File::create(&log_path).unwrap();
+    let (server, _) = Server::start_with_log(&db, &[], 1, Stdio::from(log));
+    let asset = create_asset(&server, &key, "cmm-lift");
+    let csv = prefix_csv(&data("cmm-lift-duty-60s.csv"), 20.0);
+    let (status, accepted) = call(
+        "POST",
+        &format!("{}/api/v1/assets/{asset}/duty-cycles", server.base),
+        Some(&key),
+        Some(("text/csv", csv)),
+        None,
+    );
+    assert_eq!(status, 202, "{accepted}");
+    let run = accepted["run_id"].as_str().unwrap().to_string();
+    let start = Instant::now();
+    loop {
+        let (_, view) = get(&server, &format!("/api/v1/runs/{run}"), &key);
+        assert_ne!(view["status"], "done", "the run finished before the shutdown");
+        if view["status"] == "running" && view["progress"].as_f64().unwrap_or(0.0) > 0.0 {
+            break;
+        }
+        assert!(
+            start.elapsed() < Duration::from_secs(60),
+            "the run never started: {view}"
+        );
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    let exit = server.terminate();
+    assert!(exit.success(), "graceful shutdown exits with success: {exit}");
+    let log = std::fs::read_to_string(&log_path).unwrap();
+    let line = log
+        .lines()
+        .find(|l| l.contains("run stopped early"))
+        .unwrap_or_else(|| panic!("no cancellation in the log:\n{log}"));
+    let t_s: f64 = line
+        .split_once("t_s=")
+        .map(|(_, rest)| rest.split_whitespace().next().unwrap_or(""))
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("no t_s in {line:?}"));
+    assert!(t_s > 0.0 && t_s < 10.0, "stopped at t = {t_s} s of 20 s");
+    assert!(log.contains("runs in flight are queued again"), "{log}");
+
+    let runtime = tokio::runtime::Runtime::new().unwrap();
+    runtime.block_on(async {
+        let store = hydrotwin_service::store::Store::open(&db).await.unwrap();
+        let r = store.run_by_id(&run).await.unwrap().unwrap();
+        assert_eq!((r.status, r.attempts), (hydrotwin_service::store::RunStatus::Queued, 1));
+        store.close().await;
+    });
+    let server = Server::start(&db, &[]);
+    let view = wait_done(&server, &key, &run);
+    assert_eq!(view["attempts"].as_i64(), Some(2), "{view}");
+    let (_, life) = get(&server, &format!("/api/v1/assets/{asset}/life"), &key);
+    let history = life["history"].as_array().unwrap();
+    assert!(
+        !history.is_empty() && history.iter().all(|p| p["run_id"] == run.as_str()),
+        "{life}"
+    );
+    let hot_spots = life["hot_spots"].as_array().unwrap().len();
+    assert_eq!(history.len(), hot_spots, "one damage point per hot spot: {life}");
+}
+
 /// The first `seconds` of a recorded duty cycle (epoch time column `t`).
 fn prefix_csv(file: &Path, seconds: f64) -> Vec<u8> {
     let text = std::fs::read_to_string(file).unwrap();
@@ -867,8 +952,12 @@ fn recording_of_a_queued_run_is_not_available() {
     assert!(body["message"].as_str().unwrap().contains("queued"), "{body}");
 }
 
+/// The built-in machines whose demo asset runs its family's recorded duty cycle.
+const DEMO_MACHINES: &[&str] = &["cmm-lift", "hooklift", "hooklift-reduced"];
+
 /// `serve --demo` prints its address and a demo key; with that key the API
-/// lists one asset per built-in machine, every demo run finishes, and a
+/// lists one asset per built-in machine, each of the cmm-lift, hooklift and
+/// hooklift-reduced assets has its recorded duty cycle, every demo run finishes, and a
 /// finished run's asset has life figures; the dashboard at `/` opens with the
 /// key's session cookie and lists every demo asset.
 #[test]
@@ -889,6 +978,9 @@ fn serve_demo_prints_its_key_and_finishes_the_demo_runs() {
     for asset in &assets {
         let id = asset["id"].as_str().unwrap();
         let (_, runs) = get(&server, &format!("/api/v1/assets/{id}/runs"), &key);
+        if DEMO_MACHINES.contains(&asset["machine"].as_str().unwrap()) {
+            assert_eq!(runs.as_array().unwrap().len(), 1, "{asset}: one recorded duty cycle");
+        }
         for run in runs.as_array().unwrap() {
             wait_done(&server, &key, run["id"].as_str().unwrap());
             done += 1;
@@ -897,7 +989,7 @@ fn serve_demo_prints_its_key_and_finishes_the_demo_runs() {
             assert!(!life["hot_spots"].as_array().unwrap().is_empty(), "{life}");
         }
     }
-    assert!(done >= 1, "the demo runs at least the cmm-lift duty cycle");
+    assert!(done >= DEMO_MACHINES.len(), "{done} demo runs");
     let cookie = format!("hydrotwin_key={key}");
     let response = agent()
         .get(&format!("{}/", server.base))

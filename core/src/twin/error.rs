@@ -42,6 +42,12 @@ pub enum RunError {
         /// Simulation time reached, s.
         t_s: f64,
     },
+    /// The run's [`super::CancelFlag`] was raised before the end time.
+    #[error("run cancelled at simulation time t = {t_s} s")]
+    Cancelled {
+        /// Simulation time reached, s.
+        t_s: f64,
+    },
 }
 
 fn sample_text(sample: Option<usize>) -> String {

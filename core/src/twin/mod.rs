@@ -10,7 +10,8 @@
 //!   2. the consistent initial state at t = 0 (see [`initial_state`]: statics with
 //!      cylinders as rods, chamber pressures, hydraulic steady state, residual check)
 //!   3. implicit time integration to the end time, one row per output time
-//!      (progress is reported after each row; a wall-time limit stops the solver)
+//!      (progress is reported after each row; a wall-time limit stops the solver,
+//!      a raised [`CancelFlag`] stops the run before the next row)
 //!   4. per row: quantities, structure positions; after the run: sensor fits,
 //!      input events
 //! ```
@@ -33,6 +34,7 @@
 //!
 //! [`Machine`]: crate::machine::Machine
 
+mod cancel;
 mod drive_mode;
 mod duty_cycle;
 mod energy_balance;
@@ -48,6 +50,7 @@ mod sensor_fit;
 mod settings;
 mod structure_frames;
 
+pub use cancel::CancelFlag;
 pub use drive_mode::{DriveMode, drive_modes};
 pub use duty_cycle::{Channel, DutyCycle};
 pub use energy_balance::{EnergyBalance, EnergyEntry, EnergyMeter};

@@ -2,6 +2,8 @@
 
 use std::time::Duration;
 
+use super::CancelFlag;
+
 /// Run settings; `None` takes the machine's own (or the duty cycle's) value.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct RunOptions {
@@ -14,6 +16,9 @@ pub struct RunOptions {
     /// Collect the energy balance over every accepted step
     /// ([`super::EnergyBalance`]; the steps taken are the same either way).
     pub energy_balance: bool,
+    /// Stops the run before the next output row once raised
+    /// ([`super::RunError::Cancelled`]).
+    pub cancel: Option<CancelFlag>,
 }
 
 /// How far a run is, reported after every output row.

@@ -6,6 +6,7 @@ use std::time::Instant;
 use crate::machine::Machine;
 use crate::solve::{Output, State, Transient};
 
+use super::cancel::CancelFlag;
 use super::drive_mode::drive_modes;
 use super::duty_cycle::DutyCycle;
 use super::energy_balance::EnergyMeter;
@@ -68,9 +69,13 @@ pub fn run(
         )));
     }
 
+    let cancelled = || options.cancel.as_ref().is_some_and(CancelFlag::is_cancelled);
     let start = initial_state(machine).map_err(|e| initial_error(e.0))?;
     if deadline.is_some_and(|d| Instant::now() >= d) {
         return Err(RunError::WallTimeExceeded { t_s: 0.0 });
+    }
+    if cancelled() {
+        return Err(RunError::Cancelled { t_s: 0.0 });
     }
 
     let times = output_times(t_end, dt);
@@ -114,6 +119,9 @@ pub fn run(
     record(&transient.state);
     let mut meter = options.energy_balance.then(|| EnergyMeter::new(&machine.model));
     for &t in times.iter().skip(1) {
+        if cancelled() {
+            return Err(RunError::Cancelled { t_s: transient.state.t });
+        }
         transient.run_to(t, |s| {
             if let Some(m) = meter.as_mut() {
                 m.record(s);

@@ -133,6 +133,36 @@ fn deadline_stops_the_solver_and_the_run() {
     assert_eq!(e, RunError::WallTimeExceeded { t_s: 0.0 });
 }
 
+/// A cancel flag raised from the progress callback after the third 10 ms
+/// row stops the run before the fourth: it ends with `Cancelled` at the
+/// time reached (30 ms), and a flag raised before the start stops it at 0.
+#[test]
+fn cancel_flag_stops_the_run_before_the_next_row() {
+    let flag = CancelFlag::new();
+    let options = RunOptions {
+        t_end_s: Some(1.0),
+        cancel: Some(flag.clone()),
+        ..RunOptions::default()
+    };
+    let mut rows = 0;
+    let e = run(&mut fig17(), None, &options, &mut |_| {
+        rows += 1;
+        if rows == 3 {
+            flag.cancel();
+        }
+    })
+    .unwrap_err();
+    assert_eq!(rows, 3);
+    match e {
+        RunError::Cancelled { t_s } => assert!((t_s - 0.03).abs() < 1e-12, "stopped at {t_s} s"),
+        other => panic!("expected a cancelled run, got {other}"),
+    }
+    assert!(flag.is_cancelled() && flag.clone() == flag && flag != CancelFlag::new());
+
+    let e = run(&mut fig17(), None, &options, &mut |_| {}).unwrap_err();
+    assert_eq!(e, RunError::Cancelled { t_s: 0.0 });
+}
+
 /// Without an end time anywhere the run says where to give one.
 #[test]
 fn run_without_end_time_is_an_error() {

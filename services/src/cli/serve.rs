@@ -44,6 +44,7 @@ pub fn run(args: &ServeArgs) -> anyhow::Result<String> {
                 .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("info,sqlx=warn")),
         )
         .with_writer(std::io::stderr)
+        .with_ansi(std::io::IsTerminal::is_terminal(&std::io::stderr()))
         .try_init();
     if !(args.run_wall_time_s.is_finite() && args.run_wall_time_s > 0.0) {
         anyhow::bail!("--run-wall-time-s must be positive");

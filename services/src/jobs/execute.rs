@@ -6,7 +6,7 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Duration;
 
-use hydrotwin_core::twin::{self, RunOptions, RunOutput};
+use hydrotwin_core::twin::{self, CancelFlag, RunError, RunOptions, RunOutput};
 
 use super::fatigue::{Finished, count_and_finish};
 use super::run_artifacts::RunArtifacts;
@@ -22,7 +22,7 @@ pub struct RunLimits {
 }
 
 /// How a claimed run ended for this worker.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum RunOutcome {
     /// Simulated, stored, counted and marked done.
     Done,
@@ -31,12 +31,25 @@ pub enum RunOutcome {
     /// The lease expired before the run was finished (the run was queued
     /// again for another worker): nothing of this attempt was kept.
     LeaseLost,
+    /// The simulation was stopped at simulation time `t_s` because its
+    /// [`CancelFlag`] was raised: the lease was lost (another worker runs it)
+    /// or the process is stopping (it queues its runs again). Nothing of this
+    /// attempt was kept.
+    Cancelled { t_s: f64 },
 }
 
-/// Runs a run claimed under `lease` to its end, renewing the lease meanwhile.
-pub async fn execute_run(store: &Store, run_id: &str, limits: RunLimits, lease: &Lease) -> RunOutcome {
+/// Runs a run claimed under `lease` to its end, renewing the lease meanwhile;
+/// a lost lease raises `cancel`, which stops the simulation within one
+/// output row (as does raising it from outside, e.g. at shutdown).
+pub async fn execute_run(
+    store: &Store,
+    run_id: &str,
+    limits: RunLimits,
+    lease: &Lease,
+    cancel: &CancelFlag,
+) -> RunOutcome {
     let renewal = {
-        let (store, lease, id) = (store.clone(), lease.clone(), run_id.to_string());
+        let (store, lease, id, cancel) = (store.clone(), lease.clone(), run_id.to_string(), cancel.clone());
         tokio::spawn(async move {
             loop {
                 tokio::time::sleep(lease.duration / 3).await;
@@ -44,6 +57,7 @@ pub async fn execute_run(store: &Store, run_id: &str, limits: RunLimits, lease: 
                     Ok(true) => {}
                     Ok(false) => {
                         tracing::warn!(run = %id, "the lease on the run expired; another worker may run it");
+                        cancel.cancel();
                         return;
                     }
                     Err(e) => tracing::warn!(run = %id, error = %e, "cannot renew the lease"),
@@ -51,11 +65,12 @@ pub async fn execute_run(store: &Store, run_id: &str, limits: RunLimits, lease: 
             }
         })
     };
-    let outcome = simulate_and_store(store, run_id, limits, lease).await;
+    let outcome = simulate_and_store(store, run_id, limits, lease, cancel).await;
     renewal.abort();
     match outcome {
-        Ok(Finished::Done) => RunOutcome::Done,
-        Ok(Finished::LeaseLost) => RunOutcome::LeaseLost,
+        Ok(Attempt::Finished(Finished::Done)) => RunOutcome::Done,
+        Ok(Attempt::Finished(Finished::LeaseLost)) => RunOutcome::LeaseLost,
+        Ok(Attempt::Cancelled { t_s }) => RunOutcome::Cancelled { t_s },
         Err(reason) => match store.fail_run(run_id, &lease.worker, &reason).await {
             Ok(true) => RunOutcome::Failed(reason),
             Ok(false) => RunOutcome::LeaseLost,
@@ -67,7 +82,19 @@ pub async fn execute_run(store: &Store, run_id: &str, limits: RunLimits, lease: 
     }
 }
 
-async fn simulate_and_store(store: &Store, run_id: &str, limits: RunLimits, lease: &Lease) -> Result<Finished, String> {
+/// How far one attempt got.
+enum Attempt {
+    Finished(Finished),
+    Cancelled { t_s: f64 },
+}
+
+async fn simulate_and_store(
+    store: &Store,
+    run_id: &str,
+    limits: RunLimits,
+    lease: &Lease,
+    cancel: &CancelFlag,
+) -> Result<Attempt, String> {
     let db = |e: crate::store::StoreError| e.to_string();
     let run = store.run_by_id(run_id).await.map_err(db)?.ok_or("the run vanished")?;
     let duty = store
@@ -104,22 +131,28 @@ async fn simulate_and_store(store: &Store, run_id: &str, limits: RunLimits, leas
     let fraction = progress.clone();
     let options = RunOptions {
         wall_time_limit: limits.wall_time,
+        cancel: Some(cancel.clone()),
         ..RunOptions::default()
     };
     let id = run_id.to_string();
-    let simulated = tokio::task::spawn_blocking(move || -> Result<(RunOutput, RunArtifacts), String> {
+    let simulated = tokio::task::spawn_blocking(move || -> Result<Result<(RunOutput, RunArtifacts), f64>, String> {
         let mut machine = machine_text.build()?;
-        let output = twin::run(&mut machine, Some(&duty.duty), &options, &mut |p| {
+        let output = match twin::run(&mut machine, Some(&duty.duty), &options, &mut |p| {
             fraction.store(p.fraction().to_bits(), Ordering::Relaxed);
-        })
-        .map_err(|e| e.to_string())?;
+        }) {
+            Ok(output) => output,
+            Err(RunError::Cancelled { t_s }) => return Ok(Err(t_s)),
+            Err(e) => return Err(e.to_string()),
+        };
         let artifacts = RunArtifacts::of(&id, &machine, &duty.duty, &output);
-        Ok((output, artifacts))
+        Ok(Ok((output, artifacts)))
     })
     .await;
     reporter.abort();
     let (output, artifacts) = match simulated {
-        Ok(result) => result?,
+        Ok(Ok(Ok(result))) => result,
+        Ok(Ok(Err(t_s))) => return Ok(Attempt::Cancelled { t_s }),
+        Ok(Err(reason)) => return Err(reason),
         Err(join) => return Err(format!("the simulation stopped unexpectedly: {join}")),
     };
 
@@ -130,8 +163,10 @@ async fn simulate_and_store(store: &Store, run_id: &str, limits: RunLimits, leas
     let mut summary = RunSummary::of(&asset.fields.machine, &output)?;
     let text = serde_json::to_string(&summary).map_err(|e| e.to_string())?;
     if !store.put_run_output(run_id, lease, &series, &text).await.map_err(db)? {
-        return Ok(Finished::LeaseLost);
+        return Ok(Attempt::Finished(Finished::LeaseLost));
     }
     artifacts.store(store, run_id).await.map_err(db)?;
-    count_and_finish(store, &asset, run_id, lease, &mut summary).await
+    count_and_finish(store, &asset, run_id, lease, &mut summary)
+        .await
+        .map(Attempt::Finished)
 }

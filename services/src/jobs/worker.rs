@@ -4,10 +4,12 @@
 //! with several replicas on one database. Runs whose lease expired (their
 //! worker died or stalled) are queued again by whichever pool looks first.
 
-use std::sync::Arc;
+use std::collections::HashMap;
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
+use hydrotwin_core::twin::CancelFlag;
 use tokio::sync::{Notify, Semaphore, watch};
 
 use super::execute::{RunLimits, RunOutcome, execute_run};
@@ -20,6 +22,10 @@ pub struct Metrics {
     pub errors: AtomicU64,
     pub runs_done: AtomicU64,
     pub runs_failed: AtomicU64,
+    /// Attempts whose lease was lost (another worker took the run over).
+    pub runs_lease_lost: AtomicU64,
+    /// Attempts stopped by their cancel flag (lease lost, or shutdown).
+    pub runs_cancelled: AtomicU64,
     /// Sum of run wall times, microseconds.
     pub run_seconds_micros: AtomicU64,
     /// Run wall-time histogram: counts per bucket of [`RUN_BUCKETS_S`] (cumulative at export).
@@ -54,6 +60,8 @@ pub struct Jobs {
     pub workers: usize,
     /// This process's claim on the runs it runs.
     pub lease: Lease,
+    /// Cancel flags of the runs in flight, by run id.
+    in_flight: Arc<Mutex<HashMap<String, CancelFlag>>>,
 }
 
 /// Default lease on a claimed run; renewed every third of it.
@@ -68,6 +76,7 @@ impl Jobs {
             limits,
             workers: workers.max(1),
             lease: Lease::for_this_process(DEFAULT_LEASE),
+            in_flight: Arc::default(),
         }
     }
 
@@ -94,6 +103,26 @@ impl Jobs {
     /// Queues again the runs this process holds (at shutdown).
     pub async fn release(&self) -> Result<u64, StoreError> {
         self.store.release_claims(&self.lease.worker).await
+    }
+
+    /// Number of runs in flight in this pool.
+    pub fn in_flight(&self) -> usize {
+        self.in_flight.lock().map_or(0, |m| m.len())
+    }
+
+    /// Stops every run in flight (at shutdown, after the pool stopped
+    /// claiming): each simulation ends within one output row and keeps
+    /// nothing; waits at most `patience` for them, then returns how many are
+    /// still in flight. [`Jobs::release`] queues them again.
+    pub async fn cancel_in_flight(&self, patience: Duration) -> usize {
+        if let Ok(m) = self.in_flight.lock() {
+            m.values().for_each(CancelFlag::cancel);
+        }
+        let started = Instant::now();
+        while self.in_flight() > 0 && started.elapsed() < patience {
+            tokio::time::sleep(Duration::from_millis(10)).await;
+        }
+        self.in_flight()
     }
 
     async fn requeue_expired(&self) -> Result<(), StoreError> {
@@ -133,10 +162,14 @@ impl Jobs {
                 }
             };
             let jobs = self.clone();
+            let cancel = CancelFlag::new();
+            if let Ok(mut m) = jobs.in_flight.lock() {
+                m.insert(claimed.clone(), cancel.clone());
+            }
             tokio::spawn(async move {
                 let started = Instant::now();
                 tracing::info!(run = %claimed, "run started");
-                let outcome = execute_run(&jobs.store, &claimed, jobs.limits, &jobs.lease).await;
+                let outcome = execute_run(&jobs.store, &claimed, jobs.limits, &jobs.lease, &cancel).await;
                 let seconds = started.elapsed().as_secs_f64();
                 match outcome {
                     RunOutcome::Done => {
@@ -147,7 +180,17 @@ impl Jobs {
                         jobs.metrics.record_run(seconds, false);
                         tracing::warn!(run = %claimed, seconds, %reason, "run failed")
                     }
-                    RunOutcome::LeaseLost => tracing::warn!(run = %claimed, seconds, "run left to another worker"),
+                    RunOutcome::LeaseLost => {
+                        jobs.metrics.runs_lease_lost.fetch_add(1, Ordering::Relaxed);
+                        tracing::warn!(run = %claimed, seconds, "run left to another worker")
+                    }
+                    RunOutcome::Cancelled { t_s } => {
+                        jobs.metrics.runs_cancelled.fetch_add(1, Ordering::Relaxed);
+                        tracing::warn!(run = %claimed, seconds, t_s, "run stopped early; nothing kept")
+                    }
+                }
+                if let Ok(mut m) = jobs.in_flight.lock() {
+                    m.remove(&claimed);
                 }
                 drop(slot);
                 jobs.notify.notify_one();

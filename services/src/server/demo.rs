@@ -1,6 +1,7 @@
 //! `hydrotwin serve --demo`: a demo tenant with a new key, one asset of each
-//! built-in machine and a recorded duty cycle (tests/data) queued for each
-//! asset whose machine knows its channels, so the first start shows numbers.
+//! built-in machine and its machine family's recorded duty cycle (tests/data)
+//! queued for each asset whose machine knows its channels, so the first
+//! start shows numbers.
 
 use hydrotwin_core::machine::builtin;
 
@@ -12,8 +13,17 @@ use crate::store::{NewAsset, NewDutyCycle, StoreError};
 /// Name of the demo tenant.
 pub const DEMO_TENANT: &str = "demo";
 
-/// The recorded duty cycle of the demo (made by running cmm-lift, see tests/data/README.md).
-const DEMO_DUTY_CYCLE: &str = include_str!("../../../tests/data/cmm-lift-duty-1.csv");
+/// The recorded duty cycles of the demo by machine-name prefix, the longest
+/// matching prefix first (each made by running its machine, see
+/// tests/data/README.md).
+const DEMO_DUTY_CYCLES: &[(&str, &str)] = &[
+    (
+        "hooklift-reduced",
+        include_str!("../../../tests/data/hooklift-reduced-duty-1.csv"),
+    ),
+    ("hooklift", include_str!("../../../tests/data/hooklift-duty-1.csv")),
+    ("cmm-lift", include_str!("../../../tests/data/cmm-lift-duty-1.csv")),
+];
 
 /// Seeds the demo (assets only once) and returns a new demo key.
 pub async fn seed_demo(state: &AppState) -> Result<String, StoreError> {
@@ -21,7 +31,6 @@ pub async fn seed_demo(state: &AppState) -> Result<String, StoreError> {
     if !state.store.assets(&tenant.id).await?.is_empty() {
         return Ok(key);
     }
-    let parsed = parse_csv(DEMO_DUTY_CYCLE.as_bytes()).map_err(|e| StoreError::corrupt("demo duty cycle", e))?;
     for (k, b) in builtin::BUILTINS.iter().enumerate() {
         let asset = state
             .store
@@ -40,6 +49,10 @@ pub async fn seed_demo(state: &AppState) -> Result<String, StoreError> {
         let Some(text) = resolve_machine(&state.store, &tenant.id, b.name).await? else {
             continue;
         };
+        let Some((_, csv)) = DEMO_DUTY_CYCLES.iter().find(|(prefix, _)| b.name.starts_with(prefix)) else {
+            continue;
+        };
+        let parsed = parse_csv(csv.as_bytes()).map_err(|e| StoreError::corrupt("demo duty cycle", e))?;
         let duty = parsed.duty.clone();
         let fits = tokio::task::spawn_blocking(move || {
             text.build()

@@ -51,6 +51,21 @@ pub fn render(metrics: &Metrics, queued: i64, running: i64) -> String {
     );
     let _ = writeln!(
         s,
+        "# HELP hydrotwin_run_attempts_abandoned_total Run attempts this process gave up unfinished: lease lost to another worker, or stopped by cancellation (shutdown, lost lease); nothing of them was kept."
+    );
+    let _ = writeln!(s, "# TYPE hydrotwin_run_attempts_abandoned_total counter");
+    let _ = writeln!(
+        s,
+        "hydrotwin_run_attempts_abandoned_total{{reason=\"lease_lost\"}} {}",
+        load(&metrics.runs_lease_lost)
+    );
+    let _ = writeln!(
+        s,
+        "hydrotwin_run_attempts_abandoned_total{{reason=\"cancelled\"}} {}",
+        load(&metrics.runs_cancelled)
+    );
+    let _ = writeln!(
+        s,
         "# HELP hydrotwin_queue_depth Runs waiting or running (all replicas)."
     );
     let _ = writeln!(s, "# TYPE hydrotwin_queue_depth gauge");

@@ -126,6 +126,10 @@ pub async fn serve(config: ServeConfig, ready: impl FnOnce(SocketAddr, Option<&s
     let _ = stop_tx.send(true);
     if let Some(pool) = pool {
         let _ = tokio::time::timeout(Duration::from_secs(2), pool).await;
+        let left = state.jobs.cancel_in_flight(Duration::from_secs(10)).await;
+        if left > 0 {
+            tracing::warn!(left, "runs still in flight at shutdown");
+        }
         match state.jobs.release().await {
             Ok(0) => {}
             Ok(released) => tracing::info!(released, "runs in flight are queued again for another replica"),

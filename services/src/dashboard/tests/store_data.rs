@@ -6,6 +6,8 @@
 
 use std::time::Duration;
 
+use hydrotwin_core::twin::CancelFlag;
+
 use crate::api::upload::parse_csv;
 use crate::api::{cycles_of, today};
 use crate::dashboard::view_model::RunStatus;
@@ -77,7 +79,7 @@ async fn store_data_shows_the_stored_cmm_lift_run_to_its_tenant_only() {
     let lease = Lease::for_this_process(Duration::from_secs(30));
     assert!(store.claim_run(&run, &lease).await.unwrap());
     assert_eq!(
-        execute_run(&store, &run, RunLimits { wall_time: None }, &lease).await,
+        execute_run(&store, &run, RunLimits { wall_time: None }, &lease, &CancelFlag::new()).await,
         RunOutcome::Done
     );
     let summary: RunSummary =
