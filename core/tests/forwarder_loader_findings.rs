@@ -9,7 +9,7 @@
 use std::sync::OnceLock;
 
 use hydrotwin_core::machine::builtin;
-use hydrotwin_core::twin::{RunOptions, RunOutput, run};
+use hydrotwin_core::twin::{Channel, DutyCycle, RunOptions, RunOutput, run};
 
 /// Oil density (machine file), kg/m^3, and the orifice discharge coefficient (default).
 const RHO: f64 = 870.0;
@@ -91,7 +91,8 @@ fn slew_angle(i: usize) -> f64 {
 /// so in steady slewing the same flow `Q` passes P-A and B-T with equal
 /// openings, `p_S - p_a = p_b`, and the pressure difference `dp = p_a - p_b`
 /// carries the seal friction of both cylinders, `(A_A + A_B) dp = 2 f(x_dot)`
-/// (tanh model at steady speed: `F_C + F_v x_dot`). Then
+/// (LuGre model at steady speed, seed 000 eq. 119-120:
+/// `F_C + (F_S - F_C) exp(-(x_dot / v_S)^2) + F_v x_dot`). Then
 /// `Q = Cd a sqrt((p_S - dp) / rho)`. The crank turns it into the slew rate:
 /// with the tangential factors `f_k = n_k . t_k` of the two cylinders (unit
 /// axis times the crank pin's direction of motion, 1 at zero slew),
@@ -102,11 +103,12 @@ fn slew_speed_is_the_flow_of_two_symmetric_orifices_over_the_rack_area() {
     let (aa, ab) = (area(0.08), area(0.08) - area(0.04));
     let (r, cap_z) = (0.2, 0.9);
     let a = OPENING_AT_70 * area(3.5e-3) + LEAK_AREA;
-    let (fc, fv) = (0.4 * 4800.0, 0.9 * 4800.0);
-    // fixed point in x_dot (friction grows with speed)
-    let mut x_dot = 0.0;
+    let (fs, fc, fv, vs) = (4800.0, 0.4 * 4800.0, 0.9 * 4800.0, 0.02);
+    // fixed point in x_dot (the friction changes little over the iterates)
+    let mut x_dot: f64 = 0.0;
     for _ in 0..20 {
-        let dp = 2.0 * (fc + fv * x_dot) / (aa + ab);
+        let f = fc + (fs - fc) * (-(x_dot / vs) * (x_dot / vs)).exp() + fv * x_dot;
+        let dp = 2.0 * f / (aa + ab);
         x_dot = CD * a * ((P_SUPPLY - dp) / RHO).sqrt() / (aa + ab);
     }
     let q_closed = x_dot * (aa + ab);
@@ -138,6 +140,67 @@ fn slew_speed_is_the_flow_of_two_symmetric_orifices_over_the_rack_area() {
     assert!(
         (q_model / q_closed - 1.0).abs() < 0.01,
         "flow {q_model} vs {q_closed} m^3/s"
+    );
+}
+
+/// The slew joystick of the recorded duty cycle (`tests/data/forwarder-loader-duty-1.csv`):
+/// linear ramps sampled every 10 ms, 0 until 0.5 s, 70 % from 1.0 s to 3.0 s.
+fn slew_joystick_ramps(t_end: f64) -> DutyCycle {
+    let time_s: Vec<f64> = (0..=(t_end * 100.0).round() as usize)
+        .map(|k| k as f64 * 0.01)
+        .collect();
+    let pct = |t: f64| 70.0 * ((t - 0.5) / 0.5).clamp(0.0, 1.0);
+    let values = time_s.iter().map(|&t| pct(t)).collect();
+    let zeros = vec![0.0; time_s.len()];
+    let mut channels = vec![Channel {
+        name: "joy_slew_pct".into(),
+        values,
+    }];
+    for name in ["joy_lift_pct", "joy_tilt_pct", "joy_ext_pct"] {
+        channels.push(Channel {
+            name: name.into(),
+            values: zeros.clone(),
+        });
+    }
+    DutyCycle { time_s, channels }
+}
+
+/// Steady slewing on the falling branch of the Stribeck curve (seed 003
+/// friction levels at 37 mm/s, below the 70 mm/s where the tanh law's slope
+/// turns positive) slides smoothly: with the LuGre bristles (seed 000
+/// eq. 118-124, the friction lags the velocity) the slew cylinder's speed
+/// under the linear joystick ramps of the recorded duty cycle stays within
+/// 5 % of its mean over 2-3 s (the crane's 2.4 Hz swing after the ramp
+/// decays to about 2.5 %; a memoryless Stribeck law chattered there between
+/// 0 and 140 mm/s), and that mean is the smoothstep scenario's speed at the
+/// same opening within 1 % (the steady flow of the closed form above does
+/// not depend on how the joystick got to 70 %).
+#[test]
+fn slew_under_linear_joystick_ramps_slides_without_stick_slip() {
+    let mut m = builtin::find("forwarder-loader").unwrap().build().unwrap();
+    let out = run(
+        &mut m,
+        Some(&slew_joystick_ramps(3.0)),
+        &RunOptions::default(),
+        &mut |_| {},
+    )
+    .unwrap();
+    let v = &out.quantity("slew-1_velocity_mm_s").unwrap().values;
+    let w: Vec<usize> = (0..out.time_s.len())
+        .filter(|&i| out.time_s[i] > 2.0 && out.time_s[i] < 3.0)
+        .collect();
+    assert!(w.len() > 90, "{} rows in 2-3 s", w.len());
+    let mean_ramps = w.iter().map(|&i| v[i]).sum::<f64>() / w.len() as f64;
+    let worst = w.iter().map(|&i| (v[i] / mean_ramps - 1.0).abs()).fold(0.0, f64::max);
+    assert!(
+        worst < 0.05,
+        "slew-1 speed {mean_ramps} mm/s varies by {:.1} %",
+        worst * 100.0
+    );
+    let mean_scenario = mean("slew-1_velocity_mm_s", &rows(2.0, 3.0));
+    assert!(
+        (mean_ramps / mean_scenario - 1.0).abs() < 0.01,
+        "ramps {mean_ramps} mm/s, scenario {mean_scenario} mm/s"
     );
 }
 
