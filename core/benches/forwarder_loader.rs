@@ -1,27 +1,62 @@
 //! Built-in `forwarder-loader` (seed 003: slew, lift, four-bar tilt,
 //! telescopic extensions, four proportional valves with spool dynamics and
-//! Padé delays, hoses as lines): its 20 s joystick duty cycle through the
-//! run pipeline (initial state, time integration at the machine's default
+//! Padé delays, hoses as lines): its 20 s smoothstep joystick scenario and
+//! the 20 s recorded joystick duty cycle `tests/data/forwarder-loader-duty-1.csv`
+//! (the same moves with linear ramps sampled every 10 ms) through the run
+//! pipeline (initial state, time integration at the machine's default
 //! tolerances, 10 ms output rows with hot-spot stresses). The seed ran this
 //! machine at a fixed 1 ms step to keep up with real time; the real-time
 //! factor is 20 s over the median. Baseline in the same run: one residual +
-//! iteration-matrix assembly. Prints the solver's work counters once.
+//! iteration-matrix assembly. Prints the solver's work counters of both
+//! runs once. With LuGre friction on the slew pair (docs/forwarder-loader.md,
+//! "Slew friction") the scenario takes 2928 steps (60 rejected) and the
+//! recorded duty cycle 4433 steps (268 rejected, 13013 Newton iterations);
+//! with the memoryless tanh law on the slew the duty cycle took 110316 steps
+//! (21771 rejected, 335264 Newton iterations): a stick-slip chatter of the
+//! crank pins.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use hydrotwin_core::machine::builtin;
 use hydrotwin_core::model::{Assembler, Coefficients};
-use hydrotwin_core::twin::{RunOptions, initial_state, run};
+use hydrotwin_core::twin::{Channel, DutyCycle, RunOptions, RunOutput, initial_state, run};
 use std::hint::black_box;
 
-fn forwarder_loader(c: &mut Criterion) {
-    let machine = builtin::find("forwarder-loader").expect("built-in");
-    let mut m = machine.build().expect("machine");
-    let out = run(&mut m, None, &RunOptions::default(), &mut |_| {}).expect("run");
-    let r = out.report;
+/// The joystick channels of `forwarder-loader-duty-1.csv` (epoch times,
+/// 100 Hz) as a duty cycle from t = 0; the sensor columns are left out.
+fn recorded_duty_cycle() -> DutyCycle {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/data/forwarder-loader-duty-1.csv");
+    let text = std::fs::read_to_string(path).expect("telemetry file");
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let mut duty = DutyCycle {
+        time_s: Vec::new(),
+        channels: header[1..5]
+            .iter()
+            .map(|name| Channel {
+                name: (*name).into(),
+                values: Vec::new(),
+            })
+            .collect(),
+    };
+    let mut t0 = None;
+    for line in lines {
+        let fields: Vec<&str> = line.split(',').collect();
+        let t: f64 = fields[0].parse().expect("epoch time");
+        let start = *t0.get_or_insert(t);
+        // the service's rounding of epoch offsets to the microsecond
+        duty.time_s.push(((t - start) * 1e6).round() / 1e6);
+        for (channel, value) in duty.channels.iter_mut().zip(&fields[1..5]) {
+            channel.values.push(value.parse().expect("joystick value"));
+        }
+    }
+    duty
+}
+
+fn print_counters(what: &str, unknowns: usize, out: &RunOutput) {
+    let r = &out.report;
     eprintln!(
-        "forwarder-loader 20 s: {} unknowns, steps {}, rejected {}, Newton iterations {}, factorizations {}, \
-         residual evaluations {}, static Newton iterations {}",
-        m.model.len(),
+        "forwarder-loader {what}: {unknowns} unknowns, steps {}, rejected {}, Newton iterations {}, \
+         factorizations {}, residual evaluations {}, static Newton iterations {}",
         r.steps,
         r.rejected_steps,
         r.newton_iterations,
@@ -29,12 +64,30 @@ fn forwarder_loader(c: &mut Criterion) {
         r.residual_evaluations,
         out.static_newton_iterations
     );
+}
+
+fn forwarder_loader(c: &mut Criterion) {
+    let machine = builtin::find("forwarder-loader").expect("built-in");
+    let duty = recorded_duty_cycle();
+    let mut m = machine.build().expect("machine");
+    let out = run(&mut m, None, &RunOptions::default(), &mut |_| {}).expect("run");
+    print_counters("20 s scenario", m.model.len(), &out);
+    let mut m = machine.build().expect("machine");
+    let out = run(&mut m, Some(&duty), &RunOptions::default(), &mut |_| {}).expect("run");
+    print_counters("20 s recorded duty cycle", m.model.len(), &out);
+
     let mut g = c.benchmark_group("forwarder_loader");
     g.sample_size(10);
     g.bench_function("joystick_duty_cycle_20s", |b| {
         b.iter(|| {
             let mut m = machine.build().expect("machine");
             run(black_box(&mut m), None, &RunOptions::default(), &mut |_| {}).expect("run")
+        })
+    });
+    g.bench_function("recorded_duty_cycle_20s", |b| {
+        b.iter(|| {
+            let mut m = machine.build().expect("machine");
+            run(black_box(&mut m), Some(&duty), &RunOptions::default(), &mut |_| {}).expect("run")
         })
     });
     let m = machine.build().expect("machine");

@@ -12,7 +12,7 @@ use std::time::{Duration, Instant};
 
 use hydrotwin_core::fatigue::{DamageModel, FatigueAccumulator, catalogue};
 use hydrotwin_core::machine::builtin;
-use hydrotwin_core::twin::{self, RunOptions, RunOutput};
+use hydrotwin_core::twin::{self, DriveMode, RunOptions, RunOutput};
 use hydrotwin_service::jobs::HYSTERESIS_MPA;
 use hydrotwin_service::telemetry::{DutyCycleFile, read_table};
 use serde_json::{Value, json};
@@ -948,9 +948,14 @@ const REPLAYS: &[Replay] = &[
         machine: "hooklift-reduced",
         duty_cycle: "hooklift-reduced-duty-1.csv",
     },
+    Replay {
+        machine: "forwarder-loader",
+        duty_cycle: "forwarder-loader-duty-1.csv",
+    },
 ];
 
-/// Every row of [`REPLAYS`] through the real server: the stored hot-spot
+/// Every row of [`REPLAYS`] through the real server: the file's channels
+/// drive their valves (the summary's drive modes are the core's); the stored hot-spot
 /// series equal `twin::run` computed here bit for bit; the run's sensor
 /// fits equal the core's, and since each file was made by its own machine
 /// (the epoch times are rounded to the microsecond, so a replay sees the
@@ -999,14 +1004,24 @@ fn recorded_machine_duty_cycles_replayed_match_core() {
         };
 
         let summary = &view["summary"];
-        assert!(
-            summary["drive_modes"]
-                .as_array()
-                .unwrap()
-                .iter()
-                .all(|d| d[1] == "valve"),
-            "{m}: {summary}"
-        );
+        // the recorded channels drive their valves, the other inputs (the
+        // forwarder's supply pressure) run their scenario
+        let machine = builtin::find(m).unwrap().build().unwrap();
+        let modes = twin::drive_modes(&machine, Some(&duty));
+        for (input, (id, mode)) in machine.inputs.iter().zip(&modes) {
+            let recorded = input.channel.as_deref().is_some_and(|c| duty.channel(c).is_some());
+            let expected = if recorded {
+                DriveMode::Valve
+            } else {
+                DriveMode::Scenario
+            };
+            assert_eq!(*mode, expected, "{m}: input {id}");
+        }
+        let expected: Vec<Value> = modes
+            .iter()
+            .map(|(id, mode)| json!([id, format!("{mode:?}").to_lowercase()]))
+            .collect();
+        assert_eq!(summary["drive_modes"].as_array().unwrap(), &expected, "{m}: {summary}");
         assert!(!core.sensors.is_empty(), "{m}: the file carries sensor channels");
         for fit in &core.sensors {
             let got = summary["sensors"]
