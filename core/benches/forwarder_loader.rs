@@ -13,7 +13,11 @@
 //! recorded duty cycle 4433 steps (268 rejected, 13013 Newton iterations);
 //! with the memoryless tanh law on the slew the duty cycle took 110316 steps
 //! (21771 rejected, 335264 Newton iterations): a stick-slip chatter of the
-//! crank pins.
+//! crank pins. Medians (bench profile, 2 shared cores at a load of about 6):
+//! scenario 1.96 s (10.2x real time; the tanh slew, measured in the same
+//! run, 1.97 s: ratio 1.00), recorded duty cycle 3.19 s (6.3x real time,
+//! 1.63 x the scenario), baseline assembly 214 us (scenario / baseline
+//! 9200).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use hydrotwin_core::machine::builtin;
