@@ -171,7 +171,7 @@ fn slew_joystick_ramps(t_end: f64) -> DutyCycle {
 /// eq. 118-124, the friction lags the velocity) the slew cylinder's speed
 /// under the linear joystick ramps of the recorded duty cycle stays within
 /// 5 % of its mean over 2-3 s (the crane's 2.4 Hz swing after the ramp
-/// decays to about 2.5 %; a memoryless Stribeck law chattered there between
+/// decays to about 3 %; a memoryless Stribeck law chattered there between
 /// 0 and 140 mm/s), and that mean is the smoothstep scenario's speed at the
 /// same opening within 1 % (the steady flow of the closed form above does
 /// not depend on how the joystick got to 70 %).
