@@ -953,11 +953,12 @@ fn recording_of_a_queued_run_is_not_available() {
 }
 
 /// The built-in machines whose demo asset runs its family's recorded duty cycle.
-const DEMO_MACHINES: &[&str] = &["cmm-lift", "hooklift", "hooklift-reduced"];
+const DEMO_MACHINES: &[&str] = &["cmm-lift", "hooklift", "hooklift-reduced", "forwarder-loader"];
 
 /// `serve --demo` prints its address and a demo key; with that key the API
-/// lists one asset per built-in machine, each of the cmm-lift, hooklift and
-/// hooklift-reduced assets has its recorded duty cycle, every demo run finishes, and a
+/// lists one asset per built-in machine, each of the cmm-lift, hooklift,
+/// hooklift-reduced and forwarder-loader assets has its recorded duty cycle,
+/// every demo run finishes, and a
 /// finished run's asset has life figures; the dashboard at `/` opens with the
 /// key's session cookie and lists every demo asset.
 #[test]

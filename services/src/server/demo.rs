@@ -23,6 +23,10 @@ const DEMO_DUTY_CYCLES: &[(&str, &str)] = &[
     ),
     ("hooklift", include_str!("../../../tests/data/hooklift-duty-1.csv")),
     ("cmm-lift", include_str!("../../../tests/data/cmm-lift-duty-1.csv")),
+    (
+        "forwarder-loader",
+        include_str!("../../../tests/data/forwarder-loader-duty-1.csv"),
+    ),
 ];
 
 /// Seeds the demo (assets only once) and returns a new demo key.
