@@ -5,6 +5,7 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use hydrotwin_core::fatigue::counter::first_non_finite;
 use hydrotwin_core::fatigue::rainflow::push_reversals;
 use hydrotwin_core::fatigue::{Cycle, RainflowCounter, Reversal, ReversalDetector, extract_reversals};
 
@@ -46,7 +47,12 @@ fn bench(c: &mut Criterion) {
             black_box((count, largest))
         })
     });
-    // The reversal extraction part alone, to see where the time goes.
+    // The parts alone, to see where the time goes: the finiteness check that
+    // `feed` runs over the whole chunk before counting any of it, ...
+    group.bench_function("finite_check_only", |b| {
+        b.iter(|| black_box(first_non_finite(black_box(&signal))))
+    });
+    // ... the reversal extraction, ...
     group.bench_function("reversal_extraction_only", |b| {
         let mut buf = vec![Reversal::default(); 4097];
         b.iter(|| {

@@ -140,8 +140,9 @@ impl RainflowCounter {
 }
 
 /// Index of the first non-finite sample; a branch-free scan per block so the
-/// check vectorises.
-fn first_non_finite(samples: &[f64]) -> Option<usize> {
+/// check vectorises. [`RainflowCounter::feed`] runs it over the whole chunk
+/// before counting any of it.
+pub fn first_non_finite(samples: &[f64]) -> Option<usize> {
     const SCAN: usize = 1024;
     for (b, block) in samples.chunks(SCAN).enumerate() {
         let all_finite = block.iter().fold(true, |ok, x| ok & x.is_finite());
@@ -369,6 +370,24 @@ mod tests {
         })
     }
 
+    /// A walk of non-zero integer steps with a rare repeated sample: most
+    /// 64-sample words have no plateau (the bit-mask path of the extraction),
+    /// some do, and turns fall on every bit position of a word.
+    fn walk_with_rare_plateaus() -> impl Strategy<Value = Vec<f64>> {
+        prop::collection::vec((1i32..=4, any::<bool>(), 0u8..200), 1..1500).prop_map(|steps| {
+            let mut level = 0i32;
+            steps
+                .into_iter()
+                .map(|(size, up, hold)| {
+                    if hold != 0 {
+                        level += if up { size } else { -size };
+                    }
+                    f64::from(level)
+                })
+                .collect()
+        })
+    }
+
     /// A tampered state is refused instead of counting nonsense.
     #[test]
     fn inconsistent_state_is_rejected() {
@@ -503,6 +522,17 @@ mod tests {
             let expected = plain_astm_three_point(&samples, gate);
             prop_assert_eq!(count_chunked(&samples, gate, &sizes), expected.clone());
             prop_assert_eq!(count_whole(&samples, gate), expected);
+        }
+
+        /// The bit-mask word path of the ungated extraction, words with and
+        /// without plateaus, cut into random chunks with the state saved and
+        /// restored: exactly the cycles of the plain ASTM E1049-85 count.
+        #[test]
+        fn word_extraction_equals_plain_astm_three_point(samples in walk_with_rare_plateaus(),
+                                                         sizes in prop::collection::vec(1usize..700, 1..6)) {
+            let expected = plain_astm_three_point(&samples, 0.0);
+            prop_assert_eq!(count_chunked(&samples, 0.0, &sizes), expected.clone());
+            prop_assert_eq!(count_whole(&samples, 0.0), expected);
         }
 
         /// With a hysteresis gate every counted range exceeds the gate.

@@ -34,9 +34,11 @@ pub fn push_reversal<S: CycleSink + ?Sized>(stack: &mut Vec<Reversal>, reversal:
 }
 
 /// Pushes a run of reversals in order (ASTM steps 2-5 for each), with the
-/// same cycles and order as [`push_reversal`] one at a time. The top of the
-/// stack and the range Y below it stay in locals, so the common case (X < Y:
-/// nothing closes) is one comparison and one store.
+/// same cycles and order as [`push_reversal`] one at a time. The stack is
+/// grown once per run to the most it can reach and then used as a slice with
+/// its depth `n` in a register; the top `b` and the range `y` below it stay in
+/// locals, so the common case (X < Y: nothing closes) is one comparison and
+/// one store.
 #[inline]
 pub fn push_reversals<S: CycleSink + ?Sized>(stack: &mut Vec<Reversal>, reversals: &[Reversal], sink: &mut S) {
     let mut rest = reversals;
@@ -47,47 +49,55 @@ pub fn push_reversals<S: CycleSink + ?Sized>(stack: &mut Vec<Reversal>, reversal
         push_reversal(stack, r, sink);
         rest = tail;
     }
-    // `stack` holds everything below the top `b`; `y` = |b - stack.last|.
-    let (Some(mut b), Some(&below)) = (stack.pop(), stack.last()) else {
-        return;
-    };
-    let mut y = (b.value - below.value).abs();
-    stack.reserve(rest.len() + 1);
+    // `m[..n]` holds everything below the top `b`; `y` = |b - m[n - 1]|.
+    let Some(mut b) = stack.pop() else { return };
+    let mut n = stack.len();
+    stack.resize(n + rest.len() + 1, Reversal::default());
+    let m = &mut stack[..];
+    let mut y = (b.value - m[n - 1].value).abs();
     for &r in rest {
+        let mut x = (r.value - b.value).abs();
+        if x < y {
+            m[n] = b;
+            n += 1;
+            b = r;
+            y = x;
+            continue;
+        }
         loop {
-            let x = (r.value - b.value).abs();
-            if x < y {
-                stack.push(b);
-                b = r;
-                y = x;
-                break;
-            }
-            let n = stack.len();
-            let Some(a) = stack.pop() else { break };
+            let a = m[n - 1];
             if n == 1 {
                 // Y contains the starting point: half cycle, S moves to b.
                 sink.cycle(&Cycle::between(a, b, 0.5));
-                stack.push(b);
+                m[0] = b;
                 b = r;
                 y = x;
                 break;
             }
             sink.cycle(&Cycle::between(a, b, 1.0));
-            let Some(c) = stack.pop() else { break };
-            match stack.last() {
-                Some(d) => {
-                    y = (c.value - d.value).abs();
-                    b = c;
-                }
-                None => {
-                    stack.push(c);
-                    b = r;
-                    y = (r.value - c.value).abs();
-                    break;
-                }
+            let c = m[n - 2];
+            n -= 2;
+            if n == 0 {
+                // `c` is the starting point: it stays, `r` goes on top.
+                m[0] = c;
+                n = 1;
+                b = r;
+                y = (r.value - c.value).abs();
+                break;
+            }
+            b = c;
+            y = (c.value - m[n - 1].value).abs();
+            x = (r.value - c.value).abs();
+            if x < y {
+                m[n] = b;
+                n += 1;
+                b = r;
+                y = x;
+                break;
             }
         }
     }
+    stack.truncate(n);
     stack.push(b);
 }
 

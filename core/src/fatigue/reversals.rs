@@ -11,14 +11,24 @@
 //! between consecutive reversals, and hence every rainflow range, then
 //! exceeds `h`; `h = 0` is plain reversal detection.
 //!
-//! The hot loop is branch-free: the running extreme, its index and the
-//! running direction are updated with selects, and the candidate reversal is
-//! written unconditionally to the output buffer whose cursor advances only
-//! when a reversal is confirmed.
+//! Without a gate the samples are read in words of 64: one pass builds a bit
+//! mask of the rising steps and one of the repeated samples. In a word without
+//! a plateau a step that turns the direction confirms the sample before it,
+//! so the reversals are the set bits of `rising ^ (rising << 1 | rising
+//! before the word)`, emitted by walking the set bits (one loop exit per word
+//! is the only branch that depends on the data). A word with a plateau, and
+//! the last partial word, take the per-sample loop, which carries the
+//! plateau's first index with mask blends. With a gate the running extreme,
+//! its index and the direction are updated with selects. Either way a
+//! candidate is written to the output buffer whose cursor advances only when
+//! a reversal is confirmed.
 
 use serde::{Deserialize, Serialize};
 
 use super::cycle::Reversal;
+
+/// Samples per bit-mask word of the ungated extraction.
+const WORD: usize = 64;
 
 /// Where the detector stands between two samples. Serializable: saving it
 /// and resuming later continues the history exactly.
@@ -71,12 +81,66 @@ impl ReversalDetector {
         n + m
     }
 
-    /// Gate 0: the running extreme is always the previous sample, so the only
-    /// loop-carried state is the direction and the index of the last sample
-    /// that moved (a plateau's first sample); no floating-point dependency
-    /// chain runs through the loop.
+    /// Gate 0: whole words through the bit masks, the remainder per sample.
     #[inline(always)]
     fn extract_ungated(&mut self, rest: &[f64], out: &mut [Reversal]) -> usize {
+        let mut m = 0;
+        let (words, tail) = rest.as_chunks::<WORD>();
+        for word in words {
+            m += self.extract_word(word, &mut out[m..m + WORD + 1]);
+        }
+        m + self.extract_samples(tail, &mut out[m..m + tail.len() + 1])
+    }
+
+    /// One word of [`WORD`] samples (gate 0) from its masks of rising and of
+    /// repeated samples; a word holding a plateau goes to [`Self::extract_samples`].
+    /// `out` holds `WORD + 1` entries.
+    #[inline(always)]
+    fn extract_word(&mut self, word: &[f64; WORD], out: &mut [Reversal]) -> usize {
+        let pending = self.pending.unwrap_or_default();
+        // Bit j compares sample j with its predecessor (written with indices
+        // so that the compares vectorise).
+        let mut rising_steps = u64::from(word[0] > pending.value);
+        let mut repeats = u64::from(word[0] == pending.value);
+        for j in 1..WORD {
+            rising_steps |= u64::from(word[j] > word[j - 1]) << j;
+            repeats |= u64::from(word[j] == word[j - 1]) << j;
+        }
+        if repeats != 0 {
+            return self.extract_samples(word, out);
+        }
+        // Every step rises or falls: the sample before a step that turns the
+        // direction is a reversal; bit 0 confirms the pending extreme.
+        let turns = rising_steps ^ ((rising_steps << 1) | u64::from(self.direction > 0));
+        let base = self.samples_seen;
+        out[0] = pending;
+        let mut m = (turns & 1) as usize;
+        let mut rest = turns & !1;
+        while rest != 0 {
+            let j = rest.trailing_zeros() as usize;
+            out[m] = Reversal {
+                value: word[j - 1],
+                index: base + j as u64 - 1,
+            };
+            m += 1;
+            rest &= rest - 1;
+        }
+        let last = WORD - 1;
+        self.samples_seen = base + WORD as u64;
+        self.pending = Some(Reversal {
+            value: word[last],
+            index: base + last as u64,
+        });
+        self.direction = if (rising_steps >> last) & 1 == 1 { 1 } else { -1 };
+        m
+    }
+
+    /// Gate 0, per sample: the running extreme is always the previous sample,
+    /// so the only loop-carried state is the direction and the index of the
+    /// last sample that moved (a plateau's first sample); no floating-point
+    /// dependency chain runs through the loop.
+    #[inline(always)]
+    fn extract_samples(&mut self, rest: &[f64], out: &mut [Reversal]) -> usize {
         let base = self.samples_seen;
         let pending = self.pending.unwrap_or_default();
         let mut previous = pending.value;
