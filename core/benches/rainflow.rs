@@ -1,9 +1,36 @@
 //! Rainflow throughput on a 10-million-sample random walk, from raw samples
 //! (reversal extraction included), against a plain pass that sums the same
 //! array, in the same run.
+//!
+//! Figures (criterion medians, one run, one thread; AMD EPYC 2-core VM with
+//! load average 8.0-8.2, so every wall-clock time is inflated and only the
+//! ratios to `sum_baseline` carry over):
+//!
+//! | bench                                      | median   | / sum | M samples/s |
+//! |--------------------------------------------|----------|-------|-------------|
+//! | sum_baseline                               | 16.3 ms  | 1.0   | 613         |
+//! | count_from_raw_samples                     | 101.3 ms | 6.2   | 99          |
+//! | finite_check_only                          | 11.9 ms  | 0.73  | 840         |
+//! | reversal_extraction_only                   | 27.5 ms  | 1.7   | 364         |
+//! | stack_reduction_only (5.0 M reversals)     | 71.5 ms  | 4.4   |             |
+//! | stack_reduction_branch_free_first_closure  | 69.0 ms  | 4.2   |             |
+//!
+//! Before the bit-mask extraction and the slice stack (same machine, load
+//! 6): sum 12.4 ms, count 92.4 ms (7.5x), extraction 35.4 ms (2.9x), stack
+//! 87.7 ms (7.1x). The target of 4x is not met. What limits it: `feed`
+//! checks the whole chunk for non-finite samples before counting any of it
+//! (it promises that an error sends nothing to the sink), a separate pass
+//! over the 80 MB that costs 0.7-0.8x the sum on its own; and the stack's
+//! "does X >= Y close a cycle?" decision is a coin toss per reversal (60 %
+//! none, 40 % at least one), so the branchy stack pays about one
+//! misprediction every two reversals, and the branch-free first closure
+//! (rainflow_alternatives/branch_free_stack.rs) spends about as many cycles
+//! on its ~50 instructions per reversal and on delivering the buffered
+//! cycles afterwards as it saves.
 
 use std::hint::black_box;
 
+use branch_free_stack::{CycleBuffer, push_reversals_branch_free};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use hydrotwin_core::fatigue::counter::first_non_finite;
 use hydrotwin_core::fatigue::rainflow::push_reversals;
@@ -78,6 +105,34 @@ fn bench(c: &mut Criterion) {
             };
             for block in black_box(&reversals).chunks(1024) {
                 push_reversals(&mut stack, block, &mut sink);
+            }
+            black_box((count, largest, stack.len()))
+        })
+    });
+    // The measured alternative: branch-free first closure, cycles buffered
+    // per run of reversals. Checked exact against the slice stack first.
+    group.bench_function("stack_reduction_branch_free_first_closure", |b| {
+        let reversals = extract_reversals(&signal, 0.0);
+        let (mut stack, mut expected) = (Vec::new(), Vec::new());
+        let (mut alternative_stack, mut got, mut buffer) = (Vec::new(), Vec::new(), CycleBuffer::default());
+        for block in reversals[..200_000].chunks(1024) {
+            push_reversals(&mut stack, block, &mut expected);
+            push_reversals_branch_free(&mut alternative_stack, block, &mut got, &mut buffer);
+        }
+        assert!(
+            got == expected && alternative_stack == stack,
+            "branch-free stack differs"
+        );
+        b.iter(|| {
+            let mut stack = Vec::new();
+            let mut count = 0.0;
+            let mut largest = 0.0f64;
+            let mut sink = |c: &Cycle| {
+                count += c.count;
+                largest = largest.max(c.range);
+            };
+            for block in black_box(&reversals).chunks(1024) {
+                push_reversals_branch_free(&mut stack, block, &mut sink, &mut buffer);
             }
             black_box((count, largest, stack.len()))
         })
