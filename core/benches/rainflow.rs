@@ -30,8 +30,8 @@
 
 use std::hint::black_box;
 
-use branch_free_stack::{CycleBuffer, push_reversals_branch_free};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use hydrotwin_core::fatigue::buffered_stack::{CycleBuffer, push_reversals_branch_free};
 use hydrotwin_core::fatigue::counter::first_non_finite;
 use hydrotwin_core::fatigue::rainflow::push_reversals;
 use hydrotwin_core::fatigue::{Cycle, RainflowCounter, Reversal, ReversalDetector, extract_reversals};
@@ -72,6 +72,28 @@ fn bench(c: &mut Criterion) {
             counter.feed(black_box(&signal), &mut sink).expect("finite signal");
             counter.residue_cycles(&mut sink);
             black_box((count, largest))
+        })
+    });
+    // The counter's own steps with the slice stack in place of the buffered
+    // branch-free one, to compare the two in the whole count.
+    group.bench_function("count_with_slice_stack", |b| {
+        let mut buf = vec![Reversal::default(); 2049];
+        b.iter(|| {
+            let mut count = 0.0;
+            let mut largest = 0.0f64;
+            let mut sink = |c: &Cycle| {
+                count += c.count;
+                largest = largest.max(c.range);
+            };
+            let signal = black_box(&signal);
+            assert!(first_non_finite(signal).is_none());
+            let mut d = ReversalDetector::new(0.0);
+            let mut stack = Vec::with_capacity(64);
+            for block in signal.chunks(2048) {
+                let n = d.extract(block, &mut buf);
+                push_reversals(&mut stack, &buf[..n], &mut sink);
+            }
+            black_box((count, largest, stack.len()))
         })
     });
     // The parts alone, to see where the time goes: the finiteness check that

@@ -14,9 +14,10 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::buffered_stack::{CycleBuffer, push_reversals_branch_free};
 use super::cycle::{CycleSink, Reversal};
 use super::error::{FatigueError, non_negative};
-use super::rainflow::{count_residue, push_reversal, push_reversals};
+use super::rainflow::{count_residue, push_reversal};
 use super::reversals::ReversalDetector;
 
 /// Samples processed per block: the reversal buffer stays in L1 cache.
@@ -62,6 +63,7 @@ impl RainflowState {
 pub struct RainflowCounter {
     state: RainflowState,
     buffer: Vec<Reversal>,
+    cycles: CycleBuffer,
 }
 
 impl RainflowCounter {
@@ -80,6 +82,7 @@ impl RainflowCounter {
         Ok(RainflowCounter {
             state,
             buffer: vec![Reversal::default(); BLOCK + 1],
+            cycles: CycleBuffer::default(),
         })
     }
 
@@ -112,7 +115,7 @@ impl RainflowCounter {
         }
         for block in samples.chunks(BLOCK) {
             let n = self.state.detector.extract(block, &mut self.buffer);
-            push_reversals(&mut self.state.stack, &self.buffer[..n], sink);
+            push_reversals_branch_free(&mut self.state.stack, &self.buffer[..n], sink, &mut self.cycles);
         }
         Ok(())
     }

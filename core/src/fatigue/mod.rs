@@ -7,6 +7,7 @@
 
 pub mod accumulator;
 pub mod bins;
+pub mod buffered_stack;
 pub mod catalogue;
 pub mod civil_date;
 pub mod counter;

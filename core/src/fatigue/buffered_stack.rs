@@ -1,13 +1,13 @@
-//! The ASTM E1049-85 block stack push with a branch-free first closure, kept
-//! as the measured alternative to `fatigue::rainflow::push_reversals`: the
-//! candidate cycle (the top two reversals) is written to a cycle buffer
+//! The ASTM E1049-85 block stack push with a branch-free first closure, used
+//! by the streaming counter: the candidate cycle (the top two reversals) is written to a cycle buffer
 //! unconditionally and the buffer cursor, the stack depth and the range Y
 //! advance by mask blends; only a second closure (about 9 % of reversals),
 //! and a stack of fewer than three entries below the top, take an ordinary
 //! loop. The buffered cycles go to the sink after every run of [`RUN`]
 //! reversals, in counting order.
 
-use hydrotwin_core::fatigue::{Cycle, CycleSink, Reversal, push_reversal};
+use super::cycle::{Cycle, CycleSink, Reversal};
+use super::rainflow::push_reversal;
 
 /// Reversals per run between two deliveries of the buffered cycles.
 const RUN: usize = 256;
@@ -36,7 +36,7 @@ struct Top {
 
 /// Buffers for the cycles of one run: the two reversals of each cycle, and
 /// the positions of the half cycles among them.
-#[derive(Default)]
+#[derive(Debug, Clone, Default)]
 pub struct CycleBuffer {
     pairs: Vec<[Reversal; 2]>,
     halves: Vec<u32>,
@@ -146,8 +146,8 @@ fn deliver<S: CycleSink + ?Sized>(pairs: &[[Reversal; 2]], halves: &[u32], sink:
     }
 }
 
-/// Same contract as `push_reversals`: the cycles, order and stack of pushing
-/// the reversals one at a time.
+/// Same contract as [`super::rainflow::push_reversals`]: the cycles, order
+/// and stack of pushing the reversals one at a time.
 pub fn push_reversals_branch_free<S: CycleSink + ?Sized>(
     stack: &mut Vec<Reversal>,
     reversals: &[Reversal],
@@ -187,4 +187,81 @@ pub fn push_reversals_branch_free<S: CycleSink + ?Sized>(
     }
     stack.truncate(at.depth);
     stack.push(at.top);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fatigue::rainflow::reversals_of;
+
+    /// The ASTM E1049-85 three-point count pushed one reversal at a time
+    /// (`push_reversal`, checked against Table 4 in `rainflow`): cycles in
+    /// counting order and the stack left.
+    fn single_pushes(all: &[Reversal]) -> (Vec<Cycle>, Vec<Reversal>) {
+        let mut stack = Vec::new();
+        let mut cycles = Vec::new();
+        for &r in all {
+            push_reversal(&mut stack, r, &mut cycles);
+        }
+        (cycles, stack)
+    }
+
+    fn buffered_pushes(all: &[Reversal], block: usize) -> (Vec<Cycle>, Vec<Reversal>) {
+        let mut stack = Vec::new();
+        let mut cycles = Vec::new();
+        let mut buffer = CycleBuffer::default();
+        for run in all.chunks(block) {
+            push_reversals_branch_free(&mut stack, run, &mut cycles, &mut buffer);
+        }
+        (cycles, stack)
+    }
+
+    /// Alternating peaks and valleys of pseudo-random height, longer than
+    /// several runs: the buffered push gives exactly the cycles, order and
+    /// stack of single pushes (ASTM E1049-85 steps 2-5), for blocks that
+    /// end anywhere in a run.
+    #[test]
+    fn buffered_push_equals_single_pushes() {
+        let mut bits: u64 = 0x9e37_79b9_7f4a_7c15;
+        let mut value = 0.0;
+        let values: Vec<f64> = (0..3000)
+            .map(|i| {
+                bits ^= bits << 13;
+                bits ^= bits >> 7;
+                bits ^= bits << 17;
+                let step = f64::from((bits % 9) as u32 + 1);
+                value += if i % 2 == 0 { step } else { -step };
+                value
+            })
+            .collect();
+        let all = reversals_of(&values);
+        let expected = single_pushes(&all);
+        for block in [1, 2, 3, 7, 255, 256, 257, 1024, 3000] {
+            assert_eq!(buffered_pushes(&all, block), expected, "blocks of {block}");
+        }
+    }
+
+    /// Growing amplitudes 0, 1, -1, 2, -2, ... make every reversal close the
+    /// range holding the starting point (ASTM half cycles, S moving on);
+    /// shrinking ones then grow the stack deeper than a run and close it
+    /// again in long cascades. Same cycles and stack as single pushes.
+    #[test]
+    fn half_cycles_and_deep_stacks_equal_single_pushes() {
+        let growing = (0..600).map(|k| if k % 2 == 0 { f64::from(k) } else { -f64::from(k) });
+        let shrinking = (0..900).rev().map(|k| {
+            if k % 2 == 0 {
+                0.5 * f64::from(k)
+            } else {
+                -0.5 * f64::from(k)
+            }
+        });
+        let closing = [5000.0, -5000.0, 6000.0];
+        let values: Vec<f64> = growing.chain(shrinking).chain(closing).collect();
+        let all = reversals_of(&values);
+        let expected = single_pushes(&all);
+        assert!(expected.0.iter().filter(|c| c.count == 0.5).count() > 500);
+        for block in [1, 5, 256, 700, all.len()] {
+            assert_eq!(buffered_pushes(&all, block), expected, "blocks of {block}");
+        }
+    }
 }
