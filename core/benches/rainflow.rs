@@ -2,32 +2,34 @@
 //! (reversal extraction included), against a plain pass that sums the same
 //! array, in the same run.
 //!
-//! Figures (criterion medians, one run, one thread; AMD EPYC 2-core VM with
-//! load average 8.0-8.2, so every wall-clock time is inflated and only the
-//! ratios to `sum_baseline` carry over):
+//! Figures (criterion medians, all from one run, one thread; AMD EPYC (Zen 1)
+//! 2-core VM shared with other builds, load average 7.1-7.5, so the
+//! wall-clock times are about twice those of a quiet machine and the ratios
+//! to `sum_baseline` are what carries over):
 //!
 //! | bench                                      | median   | / sum | M samples/s |
 //! |--------------------------------------------|----------|-------|-------------|
-//! | sum_baseline                               | 16.3 ms  | 1.0   | 613         |
-//! | count_from_raw_samples                     | 101.3 ms | 6.2   | 99          |
-//! | finite_check_only                          | 11.9 ms  | 0.73  | 840         |
-//! | reversal_extraction_only                   | 27.5 ms  | 1.7   | 364         |
-//! | stack_reduction_only (5.0 M reversals)     | 71.5 ms  | 4.4   |             |
-//! | stack_reduction_branch_free_first_closure  | 69.0 ms  | 4.2   |             |
+//! | sum_baseline                               | 22.4 ms  | 1.0   | 447         |
+//! | count_from_raw_samples                     | 135.9 ms | 6.1   | 74          |
+//! | count_with_slice_stack                     | 147.3 ms | 6.6   | 68          |
+//! | finite_check_only                          | 15.1 ms  | 0.67  | 663         |
+//! | reversal_extraction_only                   | 36.5 ms  | 1.6   | 274         |
+//! | stack_reduction_only (slice stack)         | 92.5 ms  | 4.1   | 5.0 M reversals |
+//! | stack_reduction_branch_free_first_closure  | 86.5 ms  | 3.9   | 5.0 M reversals |
 //!
-//! Before the bit-mask extraction and the slice stack (same machine, load
-//! 6): sum 12.4 ms, count 92.4 ms (7.5x), extraction 35.4 ms (2.9x), stack
-//! 87.7 ms (7.1x). The target of 4x is not met. What limits it: `feed`
-//! checks the whole chunk for non-finite samples before counting any of it
-//! (it promises that an error sends nothing to the sink), a separate pass
-//! over the 80 MB that costs 0.7-0.8x the sum on its own; and the stack's
-//! "does X >= Y close a cycle?" decision is a coin toss per reversal (60 %
-//! none, 40 % at least one), so the branchy stack pays about one
-//! misprediction every two reversals, and the branch-free first closure
-//! (rainflow_alternatives/branch_free_stack.rs) spends about as many cycles
-//! on its ~50 instructions per reversal and on delivering the buffered
-//! cycles afterwards as it saves.
-
+//! Before the bit-mask extraction and the two stacks (load 6): sum 12.4 ms,
+//! count 92.4 ms (7.5x), extraction 35.4 ms (2.9x), stack 87.7 ms (7.1x).
+//! The target (>= 200 M samples/s and <= 4x the sum) is not met. What limits
+//! it: `feed` checks the whole chunk for non-finite samples before counting
+//! any of it (it promises that an error sends nothing to the sink), a
+//! separate pass over the 80 MB that costs 0.7x the sum by itself; the
+//! extraction still costs 1.6x the sum (the 64-bit masks are built by
+//! compares that vectorise only partly on the SSE2 baseline, then one loop
+//! step per reversal); and the stack's "does X >= Y close a cycle?" is a
+//! coin toss per reversal (60 % none, 40 % at least one): the slice stack
+//! pays about one misprediction every two reversals, and the branch-free
+//! first closure spends nearly as much on its ~50 instructions per reversal
+//! (6 stores: the pushed top and the candidate cycle) as it saves.
 use std::hint::black_box;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
