@@ -1,10 +1,40 @@
 //! Rainflow throughput on a 10-million-sample random walk, from raw samples
 //! (reversal extraction included), against a plain pass that sums the same
 //! array, in the same run.
-
+//!
+//! Figures (criterion medians, all from one run, one thread; AMD EPYC (Zen 1)
+//! 2-core VM shared with other builds, load average 7.1-7.5, so the
+//! wall-clock times are about twice those of a quiet machine and the ratios
+//! to `sum_baseline` are what carries over):
+//!
+//! | bench                                      | median   | / sum | M samples/s |
+//! |--------------------------------------------|----------|-------|-------------|
+//! | sum_baseline                               | 22.4 ms  | 1.0   | 447         |
+//! | count_from_raw_samples                     | 135.9 ms | 6.1   | 74          |
+//! | count_with_slice_stack                     | 147.3 ms | 6.6   | 68          |
+//! | finite_check_only                          | 15.1 ms  | 0.67  | 663         |
+//! | reversal_extraction_only                   | 36.5 ms  | 1.6   | 274         |
+//! | stack_reduction_only (slice stack)         | 92.5 ms  | 4.1   | 5.0 M reversals |
+//! | stack_reduction_branch_free_first_closure  | 86.5 ms  | 3.9   | 5.0 M reversals |
+//!
+//! Before the bit-mask extraction and the two stacks (load 6): sum 12.4 ms,
+//! count 92.4 ms (7.5x), extraction 35.4 ms (2.9x), stack 87.7 ms (7.1x).
+//! The target (>= 200 M samples/s and <= 4x the sum) is not met. What limits
+//! it: `feed` checks the whole chunk for non-finite samples before counting
+//! any of it (it promises that an error sends nothing to the sink), a
+//! separate pass over the 80 MB that costs 0.7x the sum by itself; the
+//! extraction still costs 1.6x the sum (the 64-bit masks are built by
+//! compares that vectorise only partly on the SSE2 baseline, then one loop
+//! step per reversal); and the stack's "does X >= Y close a cycle?" is a
+//! coin toss per reversal (60 % none, 40 % at least one): the slice stack
+//! pays about one misprediction every two reversals, and the branch-free
+//! first closure spends nearly as much on its ~50 instructions per reversal
+//! (6 stores: the pushed top and the candidate cycle) as it saves.
 use std::hint::black_box;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use hydrotwin_core::fatigue::buffered_stack::{CycleBuffer, push_reversals_branch_free};
+use hydrotwin_core::fatigue::counter::first_non_finite;
 use hydrotwin_core::fatigue::rainflow::push_reversals;
 use hydrotwin_core::fatigue::{Cycle, RainflowCounter, Reversal, ReversalDetector, extract_reversals};
 
@@ -46,7 +76,34 @@ fn bench(c: &mut Criterion) {
             black_box((count, largest))
         })
     });
-    // The reversal extraction part alone, to see where the time goes.
+    // The counter's own steps with the slice stack in place of the buffered
+    // branch-free one, to compare the two in the whole count.
+    group.bench_function("count_with_slice_stack", |b| {
+        let mut buf = vec![Reversal::default(); 2049];
+        b.iter(|| {
+            let mut count = 0.0;
+            let mut largest = 0.0f64;
+            let mut sink = |c: &Cycle| {
+                count += c.count;
+                largest = largest.max(c.range);
+            };
+            let signal = black_box(&signal);
+            assert!(first_non_finite(signal).is_none());
+            let mut d = ReversalDetector::new(0.0);
+            let mut stack = Vec::with_capacity(64);
+            for block in signal.chunks(2048) {
+                let n = d.extract(block, &mut buf);
+                push_reversals(&mut stack, &buf[..n], &mut sink);
+            }
+            black_box((count, largest, stack.len()))
+        })
+    });
+    // The parts alone, to see where the time goes: the finiteness check that
+    // `feed` runs over the whole chunk before counting any of it, ...
+    group.bench_function("finite_check_only", |b| {
+        b.iter(|| black_box(first_non_finite(black_box(&signal))))
+    });
+    // ... the reversal extraction, ...
     group.bench_function("reversal_extraction_only", |b| {
         let mut buf = vec![Reversal::default(); 4097];
         b.iter(|| {
@@ -72,6 +129,34 @@ fn bench(c: &mut Criterion) {
             };
             for block in black_box(&reversals).chunks(1024) {
                 push_reversals(&mut stack, block, &mut sink);
+            }
+            black_box((count, largest, stack.len()))
+        })
+    });
+    // The measured alternative: branch-free first closure, cycles buffered
+    // per run of reversals. Checked exact against the slice stack first.
+    group.bench_function("stack_reduction_branch_free_first_closure", |b| {
+        let reversals = extract_reversals(&signal, 0.0);
+        let (mut stack, mut expected) = (Vec::new(), Vec::new());
+        let (mut alternative_stack, mut got, mut buffer) = (Vec::new(), Vec::new(), CycleBuffer::default());
+        for block in reversals[..200_000].chunks(1024) {
+            push_reversals(&mut stack, block, &mut expected);
+            push_reversals_branch_free(&mut alternative_stack, block, &mut got, &mut buffer);
+        }
+        assert!(
+            got == expected && alternative_stack == stack,
+            "branch-free stack differs"
+        );
+        b.iter(|| {
+            let mut stack = Vec::new();
+            let mut count = 0.0;
+            let mut largest = 0.0f64;
+            let mut sink = |c: &Cycle| {
+                count += c.count;
+                largest = largest.max(c.range);
+            };
+            for block in black_box(&reversals).chunks(1024) {
+                push_reversals_branch_free(&mut stack, block, &mut sink, &mut buffer);
             }
             black_box((count, largest, stack.len()))
         })

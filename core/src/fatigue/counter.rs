@@ -14,9 +14,10 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::buffered_stack::{CycleBuffer, push_reversals_branch_free};
 use super::cycle::{CycleSink, Reversal};
 use super::error::{FatigueError, non_negative};
-use super::rainflow::{count_residue, push_reversal, push_reversals};
+use super::rainflow::{count_residue, push_reversal};
 use super::reversals::ReversalDetector;
 
 /// Samples processed per block: the reversal buffer stays in L1 cache.
@@ -62,6 +63,7 @@ impl RainflowState {
 pub struct RainflowCounter {
     state: RainflowState,
     buffer: Vec<Reversal>,
+    cycles: CycleBuffer,
 }
 
 impl RainflowCounter {
@@ -80,6 +82,7 @@ impl RainflowCounter {
         Ok(RainflowCounter {
             state,
             buffer: vec![Reversal::default(); BLOCK + 1],
+            cycles: CycleBuffer::default(),
         })
     }
 
@@ -112,7 +115,7 @@ impl RainflowCounter {
         }
         for block in samples.chunks(BLOCK) {
             let n = self.state.detector.extract(block, &mut self.buffer);
-            push_reversals(&mut self.state.stack, &self.buffer[..n], sink);
+            push_reversals_branch_free(&mut self.state.stack, &self.buffer[..n], sink, &mut self.cycles);
         }
         Ok(())
     }
@@ -140,8 +143,9 @@ impl RainflowCounter {
 }
 
 /// Index of the first non-finite sample; a branch-free scan per block so the
-/// check vectorises.
-fn first_non_finite(samples: &[f64]) -> Option<usize> {
+/// check vectorises. [`RainflowCounter::feed`] runs it over the whole chunk
+/// before counting any of it.
+pub fn first_non_finite(samples: &[f64]) -> Option<usize> {
     const SCAN: usize = 1024;
     for (b, block) in samples.chunks(SCAN).enumerate() {
         let all_finite = block.iter().fold(true, |ok, x| ok & x.is_finite());
@@ -369,6 +373,24 @@ mod tests {
         })
     }
 
+    /// A walk of non-zero integer steps with a rare repeated sample: most
+    /// 64-sample words have no plateau (the bit-mask path of the extraction),
+    /// some do, and turns fall on every bit position of a word.
+    fn walk_with_rare_plateaus() -> impl Strategy<Value = Vec<f64>> {
+        prop::collection::vec((1i32..=4, any::<bool>(), 0u8..200), 1..1500).prop_map(|steps| {
+            let mut level = 0i32;
+            steps
+                .into_iter()
+                .map(|(size, up, hold)| {
+                    if hold != 0 {
+                        level += if up { size } else { -size };
+                    }
+                    f64::from(level)
+                })
+                .collect()
+        })
+    }
+
     /// A tampered state is refused instead of counting nonsense.
     #[test]
     fn inconsistent_state_is_rejected() {
@@ -503,6 +525,17 @@ mod tests {
             let expected = plain_astm_three_point(&samples, gate);
             prop_assert_eq!(count_chunked(&samples, gate, &sizes), expected.clone());
             prop_assert_eq!(count_whole(&samples, gate), expected);
+        }
+
+        /// The bit-mask word path of the ungated extraction, words with and
+        /// without plateaus, cut into random chunks with the state saved and
+        /// restored: exactly the cycles of the plain ASTM E1049-85 count.
+        #[test]
+        fn word_extraction_equals_plain_astm_three_point(samples in walk_with_rare_plateaus(),
+                                                         sizes in prop::collection::vec(1usize..700, 1..6)) {
+            let expected = plain_astm_three_point(&samples, 0.0);
+            prop_assert_eq!(count_chunked(&samples, 0.0, &sizes), expected.clone());
+            prop_assert_eq!(count_whole(&samples, 0.0), expected);
         }
 
         /// With a hysteresis gate every counted range exceeds the gate.

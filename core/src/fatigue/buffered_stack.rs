@@ -1,0 +1,324 @@
+//! The ASTM E1049-85 block stack push with a branch-free first closure, used
+//! by the streaming counter. The candidate cycle (the top two reversals) is
+//! written to a cycle buffer unconditionally, and the buffer cursor, the
+//! stack depth and the range Y advance by mask blends; only a second closure
+//! (about 9 % of reversals), and a stack of fewer than three entries below
+//! the top, take an ordinary loop. The reversals go in runs of [`RUN`]; the
+//! cycles buffered in one run go to the sink, in counting order, one per
+//! reversal while the next run is pushed (so the sink's work overlaps the
+//! stack's), and whatever is left before the run after that starts.
+
+use super::cycle::{Cycle, CycleSink, Reversal};
+use super::rainflow::push_reversal;
+
+/// Reversals per run.
+const RUN: usize = 256;
+
+/// Bits of a range |a - b|: for non-negative floats the integer order is
+/// the float order, so the closure test is an integer compare.
+#[inline(always)]
+fn range_bits(a: f64, b: f64) -> u64 {
+    (a - b).abs().to_bits()
+}
+
+/// Stack state carried from one run to the next.
+#[derive(Clone, Copy)]
+struct Top {
+    /// Entries below the top in the stack slice.
+    depth: usize,
+    /// The top reversal (not stored in the slice).
+    top: Reversal,
+    /// |top - slice[depth - 1]| as bits.
+    y: u64,
+    /// Cycles buffered so far in this run.
+    cycles: usize,
+    /// Half cycles buffered so far in this run (their buffer positions).
+    halves: usize,
+}
+
+/// The cycles of one run: the two reversals of each cycle, and the positions
+/// of the half cycles among them (ending with `u32::MAX`).
+#[derive(Debug, Clone, Default)]
+struct RunCycles {
+    pairs: Vec<[Reversal; 2]>,
+    halves: Vec<u32>,
+}
+
+/// Two cycle buffers: the run being pushed fills one while the other, from
+/// the run before, is delivered.
+#[derive(Debug, Clone, Default)]
+pub struct CycleBuffer {
+    sides: [RunCycles; 2],
+}
+
+/// Cycles of the previous run still to deliver.
+struct Backlog<'a> {
+    pairs: &'a [[Reversal; 2]],
+    halves: &'a [u32],
+    next: usize,
+    next_half: usize,
+}
+
+impl Backlog<'_> {
+    /// Delivers the next cycle, if any is left.
+    #[inline(always)]
+    fn deliver_one<S: CycleSink + ?Sized>(&mut self, sink: &mut S) {
+        if let Some(p) = self.pairs.get(self.next) {
+            // The `u32::MAX` end mark keeps `next_half` in bounds.
+            let half = self.halves.get(self.next_half) == Some(&(self.next as u32));
+            sink.cycle(&Cycle::between(p[0], p[1], if half { 0.5 } else { 1.0 }));
+            self.next_half += usize::from(half);
+            self.next += 1;
+        }
+    }
+
+    /// Delivers every cycle left.
+    #[inline(always)]
+    fn deliver_rest<S: CycleSink + ?Sized>(&mut self, sink: &mut S) {
+        while self.next < self.pairs.len() {
+            self.deliver_one(sink);
+        }
+    }
+}
+
+/// ASTM steps 4-5 with `at.top` on top of `stack[..at.depth]`: closes every
+/// range it can, into the buffers (room is ensured by the caller).
+#[inline(always)]
+fn close_all(stack: &mut [Reversal], at: &mut Top, pairs: &mut [[Reversal; 2]], halves: &mut [u32]) {
+    let top = at.top;
+    let mut n = at.depth;
+    while n >= 2 {
+        let (p, q) = (stack[n - 2], stack[n - 1]);
+        if range_bits(top.value, q.value) < range_bits(q.value, p.value) {
+            break;
+        }
+        pairs[at.cycles] = [p, q];
+        if n == 2 {
+            // Y contains the starting point: half cycle, S moves to q.
+            halves[at.halves] = at.cycles as u32;
+            at.halves += 1;
+            stack[0] = q;
+            n = 1;
+        } else {
+            n -= 2;
+        }
+        at.cycles += 1;
+    }
+    at.depth = n;
+    at.y = range_bits(top.value, stack[n - 1].value);
+}
+
+/// One run of reversals: the first closure check of each is branch-free, and
+/// each reversal delivers one cycle of the previous run.
+#[inline(always)]
+fn push_run<S: CycleSink + ?Sized>(
+    stack: &mut [Reversal],
+    run: &[Reversal],
+    at: &mut Top,
+    cycles_out: &mut RunCycles,
+    backlog: &mut Backlog<'_>,
+    sink: &mut S,
+) {
+    let pairs = &mut cycles_out.pairs[..];
+    let halves = &mut cycles_out.halves[..];
+    let Top {
+        mut depth,
+        mut top,
+        mut y,
+        mut cycles,
+        ..
+    } = *at;
+    let mut i = 0;
+    while i < run.len() {
+        let mut slow = false;
+        while let Some(&r) = run.get(i) {
+            i += 1;
+            backlog.deliver_one(sink);
+            if depth < 3 {
+                stack[depth] = top;
+                depth += 1;
+                top = r;
+                slow = true;
+                break;
+            }
+            let x = range_bits(r.value, top.value);
+            // All ones when X < Y (nothing closes), zero when X >= Y.
+            let keep = (x.wrapping_sub(y) as i64 >> 63) as u64;
+            let window = &mut stack[depth - 3..][..4];
+            let (d, c, a) = (window[0], window[1], window[2]);
+            window[3] = top;
+            pairs[cycles] = [a, top];
+            cycles += (!keep & 1) as usize;
+            let rc = range_bits(r.value, c.value);
+            let dc = range_bits(c.value, d.value);
+            y = (x & keep) | (rc & !keep);
+            depth = depth.wrapping_sub(1).wrapping_add((keep & 2) as usize);
+            top = r;
+            // After a closure, does r close the range c-d below it too?
+            if y >= dc | keep {
+                slow = true;
+                break;
+            }
+        }
+        if slow {
+            at.depth = depth;
+            at.top = top;
+            at.cycles = cycles;
+            close_all(stack, at, pairs, halves);
+            depth = at.depth;
+            y = at.y;
+            cycles = at.cycles;
+        }
+    }
+    *at = Top {
+        depth,
+        top,
+        y,
+        cycles,
+        halves: at.halves,
+    };
+}
+
+/// Same contract as [`super::rainflow::push_reversals`]: the cycles, order
+/// and stack of pushing the reversals one at a time.
+pub fn push_reversals_branch_free<S: CycleSink + ?Sized>(
+    stack: &mut Vec<Reversal>,
+    reversals: &[Reversal],
+    sink: &mut S,
+    buffer: &mut CycleBuffer,
+) {
+    let mut rest = reversals;
+    while stack.len() < 2 {
+        let Some((&r, tail)) = rest.split_first() else {
+            return;
+        };
+        push_reversal(stack, r, sink);
+        rest = tail;
+    }
+    let Some(top) = stack.pop() else { return };
+    let depth = stack.len();
+    stack.resize(depth + rest.len() + 2, Reversal::default());
+    let slice = &mut stack[..];
+    let mut at = Top {
+        depth,
+        top,
+        y: range_bits(top.value, slice[depth - 1].value),
+        cycles: 0,
+        halves: 0,
+    };
+    // Cycles and half cycles of the previous run (on the other side).
+    let mut previous = (0, 0);
+    for (k, run) in rest.chunks(RUN).enumerate() {
+        let [a, b] = &mut buffer.sides;
+        let (current, other) = if k % 2 == 0 { (a, &*b) } else { (b, &*a) };
+        // A run closes at most one range per entry it can reach; one more
+        // entry for the end mark of the half cycles.
+        let room = at.depth + run.len() + 2;
+        if current.pairs.len() < room {
+            current.pairs.resize(room, [Reversal::default(); 2]);
+            current.halves.resize(room, 0);
+        }
+        let mut backlog = Backlog {
+            pairs: &other.pairs[..previous.0],
+            halves: other.halves.get(..previous.1 + 1).unwrap_or(&[]),
+            next: 0,
+            next_half: 0,
+        };
+        at.cycles = 0;
+        at.halves = 0;
+        push_run(slice, run, &mut at, current, &mut backlog, sink);
+        backlog.deliver_rest(sink);
+        current.halves[at.halves] = u32::MAX;
+        previous = (at.cycles, at.halves);
+    }
+    let runs = rest.len().div_ceil(RUN);
+    if runs > 0 {
+        let last = &buffer.sides[(runs - 1) % 2];
+        let mut backlog = Backlog {
+            pairs: &last.pairs[..previous.0],
+            halves: last.halves.get(..previous.1 + 1).unwrap_or(&[]),
+            next: 0,
+            next_half: 0,
+        };
+        backlog.deliver_rest(sink);
+    }
+    stack.truncate(at.depth);
+    stack.push(at.top);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fatigue::rainflow::reversals_of;
+
+    /// The ASTM E1049-85 three-point count pushed one reversal at a time
+    /// (`push_reversal`, checked against Table 4 in `rainflow`): cycles in
+    /// counting order and the stack left.
+    fn single_pushes(all: &[Reversal]) -> (Vec<Cycle>, Vec<Reversal>) {
+        let mut stack = Vec::new();
+        let mut cycles = Vec::new();
+        for &r in all {
+            push_reversal(&mut stack, r, &mut cycles);
+        }
+        (cycles, stack)
+    }
+
+    fn buffered_pushes(all: &[Reversal], block: usize) -> (Vec<Cycle>, Vec<Reversal>) {
+        let mut stack = Vec::new();
+        let mut cycles = Vec::new();
+        let mut buffer = CycleBuffer::default();
+        for run in all.chunks(block) {
+            push_reversals_branch_free(&mut stack, run, &mut cycles, &mut buffer);
+        }
+        (cycles, stack)
+    }
+
+    /// Alternating peaks and valleys of pseudo-random height, longer than
+    /// several runs: the buffered push gives exactly the cycles, order and
+    /// stack of single pushes (ASTM E1049-85 steps 2-5), for blocks that
+    /// end anywhere in a run.
+    #[test]
+    fn buffered_push_equals_single_pushes() {
+        let mut bits: u64 = 0x9e37_79b9_7f4a_7c15;
+        let mut value = 0.0;
+        let values: Vec<f64> = (0..3000)
+            .map(|i| {
+                bits ^= bits << 13;
+                bits ^= bits >> 7;
+                bits ^= bits << 17;
+                let step = f64::from((bits % 9) as u32 + 1);
+                value += if i % 2 == 0 { step } else { -step };
+                value
+            })
+            .collect();
+        let all = reversals_of(&values);
+        let expected = single_pushes(&all);
+        for block in [1, 2, 3, 7, 255, 256, 257, 1024, 3000] {
+            assert_eq!(buffered_pushes(&all, block), expected, "blocks of {block}");
+        }
+    }
+
+    /// Growing amplitudes 0, 1, -1, 2, -2, ... make every reversal close the
+    /// range holding the starting point (ASTM half cycles, S moving on);
+    /// shrinking ones then grow the stack deeper than a run and close it
+    /// again in long cascades. Same cycles and stack as single pushes.
+    #[test]
+    fn half_cycles_and_deep_stacks_equal_single_pushes() {
+        let growing = (0..600).map(|k| if k % 2 == 0 { f64::from(k) } else { -f64::from(k) });
+        let shrinking = (0..900).rev().map(|k| {
+            if k % 2 == 0 {
+                0.5 * f64::from(k)
+            } else {
+                -0.5 * f64::from(k)
+            }
+        });
+        let closing = [5000.0, -5000.0, 6000.0];
+        let values: Vec<f64> = growing.chain(shrinking).chain(closing).collect();
+        let all = reversals_of(&values);
+        let expected = single_pushes(&all);
+        assert!(expected.0.iter().filter(|c| c.count == 0.5).count() > 500);
+        for block in [1, 5, 256, 700, all.len()] {
+            assert_eq!(buffered_pushes(&all, block), expected, "blocks of {block}");
+        }
+    }
+}
