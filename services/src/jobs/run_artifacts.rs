@@ -6,7 +6,7 @@ use hydrotwin_core::machine::Machine;
 use hydrotwin_core::twin::{DutyCycle, RunOutput};
 
 use crate::recording::{RecordingData, RecordingOptions, UpAxis, to_bytes};
-use crate::store::{SensorSeries, Store, StoreError};
+use crate::store::{SensorSeries, Store, StoreError, put_recording_in, put_sensor_series_in};
 
 /// Sensor series and recording of one run.
 #[derive(Clone, Debug)]
@@ -91,18 +91,19 @@ impl RunArtifacts {
         }
     }
 
-    /// Stores them with the run. A recording that could not be written is
-    /// logged and left out (the run's numbers do not depend on it).
+    /// Stores them with the run, in one transaction. A recording that could
+    /// not be written is logged and left out (the run's numbers do not depend
+    /// on it).
     pub async fn store(&self, store: &Store, run_id: &str) -> Result<(), StoreError> {
+        let mut tx = store.pool().begin().await?;
         for series in &self.sensors {
-            store.put_sensor_series(run_id, series).await?;
+            put_sensor_series_in(&mut tx, run_id, series).await?;
         }
         match &self.recording {
-            Ok(bytes) => store.put_recording(run_id, bytes).await,
-            Err(reason) => {
-                tracing::warn!(run = run_id, %reason, "no recording stored");
-                Ok(())
-            }
+            Ok(bytes) => put_recording_in(&mut tx, run_id, bytes).await?,
+            Err(reason) => tracing::warn!(run = run_id, %reason, "no recording stored"),
         }
+        tx.commit().await?;
+        Ok(())
     }
 }

@@ -33,9 +33,9 @@ pub use fatigue::{
 pub use ids::{new_id, new_key, now_ms, sha256_hex};
 pub use leases::{Lease, finish_run_in, renew_lease_in};
 pub use machines::StoredMachine;
-pub use recordings::RECORDING_CHUNK_BYTES;
+pub use recordings::{RECORDING_CHUNK_BYTES, put_recording_in};
 pub use runs::{Run, RunStatus};
-pub use sensor_series::SensorSeries;
+pub use sensor_series::{SensorSeries, put_sensor_series_in};
 pub use series::{CHUNK_SAMPLES, decode_f64, encode_f64};
 pub use tenants::Tenant;
 
@@ -53,9 +53,13 @@ pub struct Store {
     backend: Backend,
 }
 
-/// How long a SQLite connection waits for another writer (of this or another
-/// process) to commit before its write fails.
-const SQLITE_BUSY_TIMEOUT: &str = "PRAGMA busy_timeout = 60000";
+/// Settings of every SQLite connection: how long it waits for another writer
+/// (of this or another process) to commit before its write fails, and, the
+/// file being in WAL mode, `synchronous = NORMAL`: a commit appends to the WAL
+/// without waiting for the disk (the WAL is synced at checkpoints), so a
+/// commit stays atomic and the file consistent after any crash, and only the
+/// last commits before a power loss can be lost.
+const SQLITE_CONNECTION_PRAGMAS: &str = "PRAGMA busy_timeout = 60000; PRAGMA synchronous = NORMAL";
 
 /// The default database: `hydrotwin.db` in the working directory.
 pub const DEFAULT_DATABASE: &str = "sqlite://hydrotwin.db";
@@ -86,8 +90,7 @@ impl Store {
             .after_connect(move |conn, _| {
                 Box::pin(async move {
                     if backend == Backend::Sqlite {
-                        // writers of other processes on the same file wait their turn
-                        sqlx::raw_sql(SQLITE_BUSY_TIMEOUT).execute(&mut *conn).await?;
+                        sqlx::raw_sql(SQLITE_CONNECTION_PRAGMAS).execute(&mut *conn).await?;
                     }
                     Ok(())
                 })

@@ -1,7 +1,7 @@
 //! The Rerun recording (`.rrd`) of a run, stored in the database in chunks of
 //! [`RECORDING_CHUNK_BYTES`] so every replica on a shared PostgreSQL serves it.
 
-use sqlx::Row;
+use sqlx::{AnyConnection, Row};
 
 use super::{Store, StoreError};
 
@@ -12,18 +12,7 @@ impl Store {
     /// Stores the recording of a run (replacing an earlier one), in one transaction.
     pub async fn put_recording(&self, run: &str, bytes: &[u8]) -> Result<(), StoreError> {
         let mut tx = self.pool.begin().await?;
-        sqlx::query("DELETE FROM run_recordings WHERE run_id = $1")
-            .bind(run)
-            .execute(&mut *tx)
-            .await?;
-        for (k, chunk) in bytes.chunks(RECORDING_CHUNK_BYTES).enumerate() {
-            sqlx::query("INSERT INTO run_recordings (run_id, chunk, data) VALUES ($1, $2, $3)")
-                .bind(run)
-                .bind(k as i64)
-                .bind(chunk.to_vec())
-                .execute(&mut *tx)
-                .await?;
-        }
+        put_recording_in(&mut tx, run, bytes).await?;
         tx.commit().await?;
         Ok(())
     }
@@ -50,4 +39,21 @@ impl Store {
         }
         Ok(Some(out))
     }
+}
+
+/// Stores the recording of a run (replacing an earlier one) inside `conn`'s transaction.
+pub async fn put_recording_in(conn: &mut AnyConnection, run: &str, bytes: &[u8]) -> Result<(), StoreError> {
+    sqlx::query("DELETE FROM run_recordings WHERE run_id = $1")
+        .bind(run)
+        .execute(&mut *conn)
+        .await?;
+    for (k, chunk) in bytes.chunks(RECORDING_CHUNK_BYTES).enumerate() {
+        sqlx::query("INSERT INTO run_recordings (run_id, chunk, data) VALUES ($1, $2, $3)")
+            .bind(run)
+            .bind(k as i64)
+            .bind(chunk.to_vec())
+            .execute(&mut *conn)
+            .await?;
+    }
+    Ok(())
 }

@@ -2,6 +2,9 @@
 //! (chunked little-endian f64 columns in `series_chunks`) under the names
 //! `sensor:<id>:time_s`, `sensor:<id>:measured` and `sensor:<id>:model`.
 
+use sqlx::AnyConnection;
+
+use super::series::put_series_in;
 use super::{Store, StoreError};
 
 const PREFIX: &str = "sensor:";
@@ -27,22 +30,10 @@ fn column(sensor: &str, suffix: &str) -> String {
 impl Store {
     /// Stores a sensor's series of a run (replacing earlier ones of that sensor).
     pub async fn put_sensor_series(&self, run: &str, series: &SensorSeries) -> Result<(), StoreError> {
-        let n = series.time_s.len();
-        if series.measured.len() != n || series.model.len() != n {
-            return Err(StoreError::Conflict(format!(
-                "sensor {}: {} times, {} measured and {} model values",
-                series.sensor,
-                n,
-                series.measured.len(),
-                series.model.len()
-            )));
-        }
-        self.put_series(run, &column(&series.sensor, TIME), &series.time_s)
-            .await?;
-        self.put_series(run, &column(&series.sensor, MEASURED), &series.measured)
-            .await?;
-        self.put_series(run, &column(&series.sensor, MODEL), &series.model)
-            .await
+        let mut tx = self.pool.begin().await?;
+        put_sensor_series_in(&mut tx, run, series).await?;
+        tx.commit().await?;
+        Ok(())
     }
 
     /// A sensor's series of a run, `None` when none is stored.
@@ -79,4 +70,26 @@ impl Store {
             .filter_map(|n| n.strip_prefix(PREFIX)?.strip_suffix(TIME).map(str::to_string))
             .collect())
     }
+}
+
+/// Stores a sensor's series of a run (replacing earlier ones of that sensor)
+/// inside `conn`'s transaction.
+pub async fn put_sensor_series_in(
+    conn: &mut AnyConnection,
+    run: &str,
+    series: &SensorSeries,
+) -> Result<(), StoreError> {
+    let n = series.time_s.len();
+    if series.measured.len() != n || series.model.len() != n {
+        return Err(StoreError::Conflict(format!(
+            "sensor {}: {} times, {} measured and {} model values",
+            series.sensor,
+            n,
+            series.measured.len(),
+            series.model.len()
+        )));
+    }
+    put_series_in(conn, run, &column(&series.sensor, TIME), &series.time_s).await?;
+    put_series_in(conn, run, &column(&series.sensor, MEASURED), &series.measured).await?;
+    put_series_in(conn, run, &column(&series.sensor, MODEL), &series.model).await
 }

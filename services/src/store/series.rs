@@ -93,7 +93,12 @@ impl Store {
     }
 }
 
-async fn put_series_in(conn: &mut AnyConnection, run: &str, name: &str, values: &[f64]) -> Result<(), StoreError> {
+pub(super) async fn put_series_in(
+    conn: &mut AnyConnection,
+    run: &str,
+    name: &str,
+    values: &[f64],
+) -> Result<(), StoreError> {
     sqlx::query("DELETE FROM series_chunks WHERE run_id = $1 AND series = $2")
         .bind(run)
         .bind(name)
