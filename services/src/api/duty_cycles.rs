@@ -42,6 +42,7 @@ pub async fn upload(
     headers: HeaderMap,
     body: Bytes,
 ) -> Result<(StatusCode, Json<Accepted>), ApiError> {
+    let received = std::time::Instant::now();
     let asset = state
         .store
         .asset(&tenant.id, &id)
@@ -75,6 +76,7 @@ pub async fn upload(
         ));
     }
     .map_err(ApiError::invalid)?;
+    let parsed_after = received.elapsed();
     let machine_text = resolve_machine(&state.store, &tenant.id, &asset.fields.machine)
         .await?
         .ok_or_else(|| ApiError::invalid(format!("asset {id}: machine {} is not known", asset.fields.machine)))?;
@@ -88,6 +90,7 @@ pub async fn upload(
     .await
     .map_err(|e| ApiError::internal(e.to_string()))?
     .map_err(ApiError::invalid)?;
+    let validated_after = received.elapsed();
     let start_s = parsed.start_s.or(query.start_s).unwrap_or(now_ms() as f64 * 1e-3);
     if !start_s.is_finite() {
         return Err(ApiError::invalid("start_s: not finite"));
@@ -105,5 +108,12 @@ pub async fn upload(
     if created {
         state.jobs.wake();
     }
+    tracing::debug!(
+        run = %run_id,
+        parse_ms = parsed_after.as_secs_f64() * 1e3,
+        validate_ms = (validated_after - parsed_after).as_secs_f64() * 1e3,
+        store_ms = (received.elapsed() - validated_after).as_secs_f64() * 1e3,
+        "duty cycle accepted"
+    );
     Ok((StatusCode::ACCEPTED, Json(Accepted { run_id, created })))
 }

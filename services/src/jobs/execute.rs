@@ -4,9 +4,10 @@
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
-use hydrotwin_core::twin::{self, CancelFlag, RunError, RunOptions, RunOutput};
+use hydrotwin_core::machine::Machine;
+use hydrotwin_core::twin::{self, CancelFlag, DutyCycle, RunError, RunOptions, RunOutput};
 
 use super::fatigue::{Finished, count_and_finish};
 use super::run_artifacts::RunArtifacts;
@@ -96,6 +97,7 @@ async fn simulate_and_store(
     cancel: &CancelFlag,
 ) -> Result<Attempt, String> {
     let db = |e: crate::store::StoreError| e.to_string();
+    let mut stages = StageTimes::start();
     let run = store.run_by_id(run_id).await.map_err(db)?.ok_or("the run vanished")?;
     let duty = store
         .duty_cycle(&run.duty_cycle_id)
@@ -112,6 +114,7 @@ async fn simulate_and_store(
         .map_err(db)?
         .ok_or_else(|| format!("machine {} is not known", asset.fields.machine))?;
 
+    stages.lap("load");
     let progress = Arc::new(AtomicU64::new(0f64.to_bits()));
     let reporter = {
         let (store, progress, id) = (store.clone(), progress.clone(), run_id.to_string());
@@ -134,8 +137,7 @@ async fn simulate_and_store(
         cancel: Some(cancel.clone()),
         ..RunOptions::default()
     };
-    let id = run_id.to_string();
-    let simulated = tokio::task::spawn_blocking(move || -> Result<Result<(RunOutput, RunArtifacts), f64>, String> {
+    let simulated = tokio::task::spawn_blocking(move || -> Result<Result<Simulated, f64>, String> {
         let mut machine = machine_text.build()?;
         let output = match twin::run(&mut machine, Some(&duty.duty), &options, &mut |p| {
             fraction.store(p.fraction().to_bits(), Ordering::Relaxed);
@@ -144,16 +146,29 @@ async fn simulate_and_store(
             Err(RunError::Cancelled { t_s }) => return Ok(Err(t_s)),
             Err(e) => return Err(e.to_string()),
         };
-        let artifacts = RunArtifacts::of(&id, &machine, &duty.duty, &output);
-        Ok(Ok((output, artifacts)))
+        Ok(Ok(Simulated {
+            machine,
+            duty: duty.duty,
+            output: Arc::new(output),
+        }))
     })
     .await;
     reporter.abort();
-    let (output, artifacts) = match simulated {
+    let Simulated { machine, duty, output } = match simulated {
         Ok(Ok(Ok(result))) => result,
         Ok(Ok(Err(t_s))) => return Ok(Attempt::Cancelled { t_s }),
         Ok(Err(reason)) => return Err(reason),
         Err(join) => return Err(format!("the simulation stopped unexpectedly: {join}")),
+    };
+    stages.lap("simulate");
+    // the recording and sensor series are built on a blocking thread while
+    // the stress series and summary are stored
+    let artifacts = {
+        let (id, output) = (run_id.to_string(), output.clone());
+        tokio::task::spawn_blocking(move || {
+            let started = Instant::now();
+            (RunArtifacts::of(&id, &machine, &duty, &output), started.elapsed())
+        })
     };
 
     let mut series: Vec<(String, &[f64])> = vec![("time_s".to_string(), &output.time_s)];
@@ -162,11 +177,63 @@ async fn simulate_and_store(
     }
     let mut summary = RunSummary::of(&asset.fields.machine, &output)?;
     let text = serde_json::to_string(&summary).map_err(|e| e.to_string())?;
+    stages.lap("summary");
     if !store.put_run_output(run_id, lease, &series, &text).await.map_err(db)? {
         return Ok(Attempt::Finished(Finished::LeaseLost));
     }
-    artifacts.store(store, run_id).await.map_err(db)?;
-    count_and_finish(store, &asset, run_id, lease, &mut summary)
+    stages.lap("store_output");
+    let (artifacts, built_in) = artifacts
         .await
-        .map(Attempt::Finished)
+        .map_err(|join| format!("the recording of the run stopped unexpectedly: {join}"))?;
+    stages.lap("artifacts_wait");
+    stages.record("artifacts_build_overlapped", built_in);
+    artifacts.store(store, run_id).await.map_err(db)?;
+    stages.lap("store_artifacts");
+    let finished = count_and_finish(store, &asset, run_id, lease, &mut summary).await;
+    stages.lap("count_finish");
+    stages.log(run_id);
+    finished.map(Attempt::Finished)
+}
+
+/// A finished simulation with what its artifacts are built from.
+struct Simulated {
+    machine: Machine,
+    duty: DutyCycle,
+    output: Arc<RunOutput>,
+}
+
+/// Wall time of each stage of a run, logged at debug level when it is done.
+struct StageTimes {
+    last: Instant,
+    laps: Vec<(&'static str, Duration)>,
+}
+
+impl StageTimes {
+    fn start() -> Self {
+        StageTimes {
+            last: Instant::now(),
+            laps: Vec::new(),
+        }
+    }
+
+    /// Ends the stage `name` now.
+    fn lap(&mut self, name: &'static str) {
+        let now = Instant::now();
+        self.laps.push((name, now - self.last));
+        self.last = now;
+    }
+
+    /// Notes a stage that ran alongside the others (not a lap).
+    fn record(&mut self, name: &'static str, took: Duration) {
+        self.laps.push((name, took));
+    }
+
+    fn log(&self, run: &str) {
+        let stages: Vec<String> = self
+            .laps
+            .iter()
+            .map(|(name, took)| format!("{name}={:.1}ms", took.as_secs_f64() * 1e3))
+            .collect();
+        tracing::debug!(run, stages = %stages.join(" "), "run stages");
+    }
 }
