@@ -13,6 +13,30 @@
 //!
 //! `HYDROTWIN_BENCH_SAMPLES` sets the samples of a) and of the baseline
 //! (default 3). Run: `cargo bench -p hydrotwin-service --bench service_path`.
+//!
+//! The client polls the run every 10 ms (at most 10 ms of the path). The
+//! server logs the wall time of each stage of a run at debug level
+//! (`RUST_LOG=hydrotwin_service=debug`, event "run stages").
+//!
+//! Figures (2 cores shared with other builds, 5 samples, medians):
+//! - before (SQLite at synchronous = FULL with a checkpoint inside the commit
+//!   of each 25 MB recording, sensor series and recording in separate
+//!   transactions, recording built after the simulation), 17:37 UTC, load
+//!   3.6-5.9: baseline 5.781 s, path 3.953 s, simulation in the service
+//!   3.581 s, so 0.372 s outside the simulation; b) accept median 226.8 ms,
+//!   p99 332.6 ms, all 50 done after 8.43 s.
+//! - after (synchronous = NORMAL, WAL checkpointed after each run instead of
+//!   inside its commits, artifacts in one transaction and built while the
+//!   stress series are stored), 17:55 UTC, load 4.9-5.4: baseline 3.640 s,
+//!   path 2.842 s (0.781 x baseline), simulation in the service 2.592 s
+//!   (91.2 %), so 0.250 s outside the simulation; b) accept median
+//!   191.4 ms, p99 269.6 ms, all 50 done after 4.62 s.
+//!
+//! At this load the baseline (measured first) varies by more than the
+//! service's overhead, so the overhead is quoted as path minus the service's
+//! own simulation time of the same samples. What remains outside the
+//! simulation is mostly building the Rerun recording (about 25 MB for this
+//! run).
 
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};

@@ -194,6 +194,9 @@ impl Jobs {
                 }
                 drop(slot);
                 jobs.notify.notify_one();
+                if let Err(e) = jobs.store.checkpoint().await {
+                    tracing::warn!(error = %e, "cannot checkpoint the database");
+                }
             });
         }
     }

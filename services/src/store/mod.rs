@@ -58,8 +58,13 @@ pub struct Store {
 /// file being in WAL mode, `synchronous = NORMAL`: a commit appends to the WAL
 /// without waiting for the disk (the WAL is synced at checkpoints), so a
 /// commit stays atomic and the file consistent after any crash, and only the
-/// last commits before a power loss can be lost.
-const SQLITE_CONNECTION_PRAGMAS: &str = "PRAGMA busy_timeout = 60000; PRAGMA synchronous = NORMAL";
+/// last commits before a power loss can be lost. Connections do not
+/// checkpoint the WAL when they commit (`wal_autocheckpoint = 0`): the job
+/// system checkpoints after each run ([`Store::checkpoint`]), so copying a
+/// run's recording into the file is not part of storing it, and SQLite
+/// checkpoints when the last connection closes.
+const SQLITE_CONNECTION_PRAGMAS: &str =
+    "PRAGMA busy_timeout = 60000; PRAGMA synchronous = NORMAL; PRAGMA wal_autocheckpoint = 0";
 
 /// The default database: `hydrotwin.db` in the working directory.
 pub const DEFAULT_DATABASE: &str = "sqlite://hydrotwin.db";
@@ -113,6 +118,18 @@ impl Store {
 
     pub fn pool(&self) -> &AnyPool {
         &self.pool
+    }
+
+    /// Copies what the SQLite WAL holds into the database file, as far as
+    /// readers allow, without waiting for other connections (a passive
+    /// checkpoint); nothing to do on PostgreSQL.
+    pub async fn checkpoint(&self) -> Result<(), StoreError> {
+        if self.backend == Backend::Sqlite {
+            sqlx::query("PRAGMA wal_checkpoint(PASSIVE)")
+                .execute(&self.pool)
+                .await?;
+        }
+        Ok(())
     }
 
     /// Closes the pool (waits for connections to return).

@@ -83,3 +83,47 @@ async fn sensor_series_round_trip_bit_for_bit() {
         assert!(error.to_string().contains("p:lift-a"), "{error}");
     }
 }
+
+/// SQLite connections run in WAL mode at `synchronous = NORMAL` and leave
+/// checkpoints to [`Store::checkpoint`] (SQLite documentation, "Write-Ahead
+/// Logging": commits append to the WAL; a checkpoint copies it into the
+/// file): a stored recording of 3 MiB sits in the WAL until the checkpoint
+/// copies every frame into the database file, and reads back byte for byte
+/// before and after.
+#[tokio::test]
+async fn sqlite_recording_waits_in_the_wal_until_the_checkpoint() {
+    let (store, dir) = stores().await.swap_remove(0);
+    let dir = dir.expect("the first store is a SQLite file");
+    let pragma = |name: &'static str| {
+        let pool = store.pool().clone();
+        async move { sqlx::query_scalar::<_, i64>(name).fetch_one(&pool).await.unwrap() }
+    };
+    assert_eq!(pragma("PRAGMA synchronous").await, 1, "NORMAL");
+    assert_eq!(pragma("PRAGMA wal_autocheckpoint").await, 0);
+    let mode: String = sqlx::query_scalar("PRAGMA journal_mode")
+        .fetch_one(store.pool())
+        .await
+        .unwrap();
+    assert_eq!(mode, "wal");
+
+    let (_, run) = queued_run(&store).await;
+    let bytes: Vec<u8> = (0..3 * RECORDING_CHUNK_BYTES)
+        .map(|i| (i.wrapping_mul(2_246_822_519) >> 9) as u8)
+        .collect();
+    let file_len = || std::fs::metadata(dir.path().join("t.db")).unwrap().len();
+    let before = file_len();
+    store.put_recording(&run, &bytes).await.unwrap();
+    let wal = std::fs::metadata(dir.path().join("t.db-wal")).unwrap().len();
+    assert!(wal > bytes.len() as u64, "WAL of {wal} bytes");
+    assert!(file_len() < before + bytes.len() as u64, "not yet copied into the file");
+    assert_eq!(store.recording(&run).await.unwrap().as_deref(), Some(&bytes[..]));
+
+    store.checkpoint().await.unwrap();
+    assert!(file_len() >= before + bytes.len() as u64, "copied into the file");
+    let (busy, frames, copied): (i64, i64, i64) = sqlx::query_as("PRAGMA wal_checkpoint(PASSIVE)")
+        .fetch_one(store.pool())
+        .await
+        .unwrap();
+    assert_eq!((busy, frames), (0, copied), "every WAL frame is in the file");
+    assert_eq!(store.recording(&run).await.unwrap().as_deref(), Some(&bytes[..]));
+}
