@@ -32,6 +32,14 @@
 //!   (91.2 %), so 0.250 s outside the simulation; b) accept median
 //!   191.4 ms, p99 269.6 ms, all 50 done after 4.62 s.
 //!
+//! Stages of one run of this duty cycle from the debug log (3 runs each,
+//! 18:02 UTC, load 3.8-4.2, medians), before -> after: recording and sensor
+//! series built 151 -> 178 ms (now overlapped with storing the stress series,
+//! which takes 1 ms, so still on the path), stored 229 -> 45 ms, stress
+//! series and summary stored 3.4 -> 1.0 ms, fatigue counted and run marked
+//! done 3.7 -> 2.3 ms, run loaded 3.7 -> 0.8 ms; upload parse 4 ms, validate
+//! 3-6 ms, store 3.2 -> 0.8 ms; simulation about 2.97 s in both.
+//!
 //! At this load the baseline (measured first) varies by more than the
 //! service's overhead, so the overhead is quoted as path minus the service's
 //! own simulation time of the same samples. What remains outside the
