@@ -109,6 +109,7 @@ pub async fn serve(config: ServeConfig, ready: impl FnOnce(SocketAddr, Option<&s
         0 => None,
         _ => Some(state.jobs.start(stop_rx).await?),
     };
+    let checkpoints = tokio::spawn(checkpoint_periodically(store.clone()));
     let listener = tokio::net::TcpListener::bind(&config.addr)
         .await
         .map_err(|e| anyhow::anyhow!("cannot listen on {}: {e}", config.addr))?;
@@ -136,8 +137,23 @@ pub async fn serve(config: ServeConfig, ready: impl FnOnce(SocketAddr, Option<&s
             Err(e) => tracing::error!(error = %e, "cannot release the runs in flight"),
         }
     }
+    checkpoints.abort();
     store.close().await;
     Ok(())
+}
+
+/// Interval of the background WAL checkpoint (SQLite connections do not
+/// checkpoint when they commit, see [`Store::checkpoint`]): it bounds the WAL
+/// of a process that takes uploads but runs no jobs (`--api-only`).
+const CHECKPOINT_INTERVAL: Duration = Duration::from_secs(10);
+
+async fn checkpoint_periodically(store: Store) {
+    loop {
+        tokio::time::sleep(CHECKPOINT_INTERVAL).await;
+        if let Err(e) = store.checkpoint().await {
+            tracing::warn!(error = %e, "cannot checkpoint the database");
+        }
+    }
 }
 
 async fn shutdown_signal() {

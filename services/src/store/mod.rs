@@ -60,7 +60,8 @@ pub struct Store {
 /// commit stays atomic and the file consistent after any crash, and only the
 /// last commits before a power loss can be lost. Connections do not
 /// checkpoint the WAL when they commit (`wal_autocheckpoint = 0`): the job
-/// system checkpoints after each run ([`Store::checkpoint`]), so copying a
+/// system checkpoints after each run and `serve` every 10 s
+/// ([`Store::checkpoint`]), so copying a
 /// run's recording into the file is not part of storing it, and SQLite
 /// checkpoints when the last connection closes.
 const SQLITE_CONNECTION_PRAGMAS: &str =
