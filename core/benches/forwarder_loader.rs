@@ -22,6 +22,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use hydrotwin_core::machine::builtin;
 use hydrotwin_core::model::{Assembler, Coefficients};
+use hydrotwin_core::solve::SparseLu;
 use hydrotwin_core::twin::{Channel, DutyCycle, RunOptions, RunOutput, initial_state, run};
 use std::hint::black_box;
 
@@ -102,6 +103,22 @@ fn forwarder_loader(c: &mut Criterion) {
     let (u, v, a) = (s0.u.clone(), vec![0.0; n], vec![0.0; n]);
     g.bench_function("baseline_one_assembly", |b| {
         b.iter(|| asm.assemble(black_box(&m.model), 0.1, &u, &v, &a, Some(&coeffs)))
+    });
+    g.bench_function("one_residual_assembly", |b| {
+        b.iter(|| asm.assemble(black_box(&m.model), 0.1, &u, &v, &a, None))
+    });
+    asm.assemble(&m.model, 0.1, &u, &v, &a, Some(&coeffs));
+    let mut sparse = SparseLu::new(asm.pattern().symbolic()).expect("analysis");
+    g.bench_function("lu_factorize_sparse", |b| {
+        b.iter(|| sparse.factorize(black_box(asm.matrix())).expect("factorisation"))
+    });
+    let rhs: Vec<f64> = asm.residual().to_vec();
+    let mut x = rhs.clone();
+    g.bench_function("lu_solve_sparse", |b| {
+        b.iter(|| {
+            x.copy_from_slice(&rhs);
+            sparse.solve_in_place(black_box(&mut x))
+        })
     });
     g.finish();
 }
