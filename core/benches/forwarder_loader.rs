@@ -17,7 +17,10 @@
 //! scenario 1.96 s (10.2x real time; the tanh slew, measured in the same
 //! run, 1.97 s: ratio 1.00), recorded duty cycle 3.19 s (6.3x real time,
 //! 1.63 x the scenario), baseline assembly 214 us (scenario / baseline
-//! 9200).
+//! 9200). Micro-benches at the initial state (load about 4.4): assembly with
+//! matrix 170 us, residual only 46 us, sparse LU factorize 326 us, solve
+//! 9.6 us; per recorded duty cycle that is 2134 x (170 + 326) us = 1.06 s of
+//! matrix work and 16172 residual-only evaluations x 46 us = 0.74 s.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use hydrotwin_core::machine::builtin;

@@ -17,23 +17,18 @@
 //! Gradients and Hessians follow from `dq/dPsi = -R ~z T` and
 //! [`super::rotated::rotated_hessian`] through the kinematics shared with the
 //! hinge ([`super::joint_frame`]), plus the bilinear term `-s R_A a` of the gap.
-//! The residual `J^T g` is formed from the nonzero blocks of `J` alone, the
-//! same code for [`Element::evaluate`] and the residual-only path.
 
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
 use super::error::{MechError, finite_vector, positive};
 use super::joint_frame::{JointRotations, JointTriad, vector_at};
 use super::node::NodeDofs;
-use super::rotated::rotated_jacobian;
 use crate::model::{Element, EvalContext, LocalContribution, LocalState, OutputSpec, UnknownId};
 
 /// Number of rotating vectors `q_k = R z_k`: `R_A e, R_A a, R_B a, R_A b, R_B b, R_A c, R_B c`.
 const VECTORS: usize = 7;
 /// Generalised coordinates: `d_A` (0..3), `d_B` (3..6), `s` (6), `q_k` (7 + 3k ..).
 const N: usize = 7 + 3 * VECTORS;
-/// Indices in the rotating vectors of the pairs `(R_A z, R_B z)` the rotation lock ties together.
-const ROTATION_PAIRS: [(usize, usize); 3] = [(1, 2), (3, 4), (5, 6)];
 
 /// A prismatic joint: node B on an axis of node A.
 #[derive(Clone, Debug)]
@@ -106,54 +101,6 @@ impl SlidingJoint {
     fn gap(&self, u: &[f64], q: &[Vector3<f64>; VECTORS]) -> Vector3<f64> {
         vector_at(u, 6) - vector_at(u, 0) + self.offset - q[0] - q[1] * u[12]
     }
-
-    /// `g = dE/dy` at slide `s`, rotating vectors `q` and gap `gap`: the
-    /// translation term `k_t (d gap / dy)^T gap` (rows `d_A`, `d_B`, `s`,
-    /// `q_0`, `q_1`) plus the rotation lock `k_r / 2 (q_B - q_A)` of each pair.
-    fn energy_gradient(&self, s: f64, q: &[Vector3<f64>; VECTORS], gap: &Vector3<f64>) -> DVector<f64> {
-        let kt = self.k_translation;
-        let f = gap * kt;
-        let mut g = DVector::<f64>::zeros(N);
-        for k in 0..3 {
-            g[k] = -f[k];
-            g[3 + k] = f[k];
-            g[7 + k] = -f[k];
-            g[10 + k] = -f[k] * s;
-        }
-        g[6] = -q[1].dot(&f);
-        let kr = self.k_rotation / 2.0;
-        for (ia, ib) in ROTATION_PAIRS {
-            let d = q[ib] - q[ia];
-            let (ra, rb) = (7 + 3 * ia, 7 + 3 * ib);
-            for k in 0..3 {
-                g[rb + k] += kr * d[k];
-                g[ra + k] -= kr * d[k];
-            }
-        }
-        g
-    }
-
-    /// Adds the residual `J^T g` in the 13 local unknowns: `d_A`, `d_B` and
-    /// `s` take their rows of `g`, each node's rotation vector the sum of
-    /// `(dq_k/dPsi)^T g_{q_k}` over its rotating vectors.
-    fn add_residual(&self, rotations: &JointRotations<VECTORS>, g: &DVector<f64>, out: &mut LocalContribution) {
-        for k in 0..3 {
-            out.residual[k] += g[k];
-            out.residual[6 + k] += g[3 + k];
-        }
-        out.residual[12] += g[6];
-        let mut moments = [Vector3::zeros(); 2];
-        for (k, (node, z)) in self.vectors().iter().enumerate() {
-            let jac = rotated_jacobian(&rotations.r[*node], &rotations.t[*node], z);
-            let row = 7 + 3 * k;
-            moments[*node] += jac.tr_mul(&Vector3::new(g[row], g[row + 1], g[row + 2]));
-        }
-        for (node, m) in moments.iter().enumerate() {
-            for k in 0..3 {
-                out.residual[6 * node + 3 + k] += m[k];
-            }
-        }
-    }
 }
 
 impl Element for SlidingJoint {
@@ -171,7 +118,6 @@ impl Element for SlidingJoint {
         let rotations = self.kinematics(u);
         let q = &rotations.q;
         let gap = self.gap(u, q);
-        let g = self.energy_gradient(s, q, &gap);
         let i3 = Matrix3::<f64>::identity();
         // d gap / d y
         let mut dg = DMatrix::<f64>::zeros(3, N);
@@ -181,6 +127,7 @@ impl Element for SlidingJoint {
         dg.fixed_view_mut::<3, 3>(0, 7).copy_from(&(-i3));
         dg.fixed_view_mut::<3, 3>(0, 10).copy_from(&(-i3 * s));
         let kt = self.k_translation;
+        let mut g: DVector<f64> = dg.transpose() * gap * kt;
         let mut h: DMatrix<f64> = dg.transpose() * &dg * kt;
         // bilinear term -s q1 of the gap
         for k in 0..3 {
@@ -189,9 +136,12 @@ impl Element for SlidingJoint {
         }
         // rotation lock: pairs (R_A z, R_B z)
         let kr = self.k_rotation / 2.0;
-        for (ia, ib) in ROTATION_PAIRS {
+        for (ia, ib) in [(1usize, 2usize), (3, 4), (5, 6)] {
+            let d = q[ib] - q[ia];
             let (ra, rb) = (7 + 3 * ia, 7 + 3 * ib);
             for k in 0..3 {
+                g[rb + k] += kr * d[k];
+                g[ra + k] -= kr * d[k];
                 h[(ra + k, ra + k)] += kr;
                 h[(rb + k, rb + k)] += kr;
                 h[(ra + k, rb + k)] -= kr;
@@ -203,17 +153,9 @@ impl Element for SlidingJoint {
         j.fixed_view_mut::<3, 3>(0, 0).copy_from(&i3);
         j.fixed_view_mut::<3, 3>(3, 6).copy_from(&i3);
         j[(6, 12)] = 1.0;
-        let (_, kk) = rotations.to_node_unknowns(&self.vectors(), &g, &h, j, 7);
-        self.add_residual(&rotations, &g, out);
+        let (f, kk) = rotations.to_node_unknowns(&self.vectors(), &g, &h, j, 7);
+        out.residual += f;
         out.k += kk;
-    }
-
-    fn evaluate_residual(&self, _ctx: &EvalContext, state: &LocalState, out: &mut LocalContribution) {
-        let u = state.u;
-        let rotations = self.kinematics(u);
-        let gap = self.gap(u, &rotations.q);
-        let g = self.energy_gradient(u[12], &rotations.q, &gap);
-        self.add_residual(&rotations, &g, out);
     }
 
     fn output_specs(&self) -> Vec<OutputSpec> {
@@ -232,7 +174,7 @@ mod tests {
     use super::*;
     use crate::math::so3::exp;
     use crate::mech::{MomentKind, NodalLoad, TranslationalSpring, add_node};
-    use crate::model::jacobian_check::{JacobianCheck, StateBox, check_jacobians, check_residual_only};
+    use crate::model::jacobian_check::{JacobianCheck, StateBox, check_jacobians};
     use crate::model::{Field, Model, Order, Prescribed, Signals};
     use crate::solve::{State, StaticOptions, solve_static};
 
@@ -263,7 +205,6 @@ mod tests {
         }
         b.u[12] = (-0.5, 0.8);
         check_jacobians(&el, &Signals::new(), &b, &JacobianCheck::default()).unwrap();
-        check_residual_only(&el, &Signals::new(), &b, &JacobianCheck::default()).unwrap();
     }
 
     /// Telescope closed form: node A held at a rotation `Psi_A = 0.8 rad` about z,

@@ -2,16 +2,10 @@
 //! analysis (fill-reducing column order, elimination structure) is done once
 //! per pattern; the numeric factorisation is repeated in place, reusing its
 //! storage and scratch memory.
-//!
-//! The supernodal variant is used for every pattern: faer's automatic choice
-//! picks the simplicial (column by column) factorisation for the machines'
-//! few hundred unknowns, which the forwarder_loader bench's
-//! `lu_factorize_sparse` measures about 1.5x slower than the supernodal one
-//! on the forwarder-loader's iteration matrix (270 unknowns, 4032 entries).
 
 use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::sparse::linalg::lu::{LuRef, LuSymbolicParams, NumericLu, SymbolicLu, factorize_symbolic_lu};
-use faer::sparse::linalg::{LuError, SupernodalThreshold};
+use faer::sparse::linalg::LuError;
+use faer::sparse::linalg::lu::{LuRef, NumericLu, SymbolicLu, factorize_symbolic_lu};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
 use faer::{Conj, MatMut, Par};
 
@@ -45,12 +39,8 @@ impl std::fmt::Debug for SparseLu {
 impl SparseLu {
     /// The symbolic analysis of a pattern.
     pub fn new(pattern: &SymbolicSparseColMat<usize>) -> Result<Self, LuFailure> {
-        let params = LuSymbolicParams {
-            supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
-            ..Default::default()
-        };
-        let symbolic =
-            factorize_symbolic_lu(pattern.as_ref(), params).map_err(|e| LuFailure::Library(format!("{e:?}")))?;
+        let symbolic = factorize_symbolic_lu(pattern.as_ref(), Default::default())
+            .map_err(|e| LuFailure::Library(format!("{e:?}")))?;
         let factor_scratch =
             MemBuffer::try_new(symbolic.factorize_numeric_lu_scratch::<f64>(Par::Seq, Default::default()))
                 .map_err(|e| LuFailure::Library(format!("{e:?}")))?;
