@@ -17,11 +17,15 @@
 //! scenario 1.96 s (10.2x real time; the tanh slew, measured in the same
 //! run, 1.97 s: ratio 1.00), recorded duty cycle 3.19 s (6.3x real time,
 //! 1.63 x the scenario), baseline assembly 214 us (scenario / baseline
-//! 9200).
+//! 9200). Micro-benches at the initial state (load about 4.4): assembly with
+//! matrix 170 us, residual only 46 us, sparse LU factorize 326 us, solve
+//! 9.6 us; per recorded duty cycle that is 2134 x (170 + 326) us = 1.06 s of
+//! matrix work and 16172 residual-only evaluations x 46 us = 0.74 s.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use hydrotwin_core::machine::builtin;
 use hydrotwin_core::model::{Assembler, Coefficients};
+use hydrotwin_core::solve::SparseLu;
 use hydrotwin_core::twin::{Channel, DutyCycle, RunOptions, RunOutput, initial_state, run};
 use std::hint::black_box;
 
@@ -102,6 +106,22 @@ fn forwarder_loader(c: &mut Criterion) {
     let (u, v, a) = (s0.u.clone(), vec![0.0; n], vec![0.0; n]);
     g.bench_function("baseline_one_assembly", |b| {
         b.iter(|| asm.assemble(black_box(&m.model), 0.1, &u, &v, &a, Some(&coeffs)))
+    });
+    g.bench_function("one_residual_assembly", |b| {
+        b.iter(|| asm.assemble(black_box(&m.model), 0.1, &u, &v, &a, None))
+    });
+    asm.assemble(&m.model, 0.1, &u, &v, &a, Some(&coeffs));
+    let mut sparse = SparseLu::new(asm.pattern().symbolic()).expect("analysis");
+    g.bench_function("lu_factorize_sparse", |b| {
+        b.iter(|| sparse.factorize(black_box(asm.matrix())).expect("factorisation"))
+    });
+    let rhs: Vec<f64> = asm.residual().to_vec();
+    let mut x = rhs.clone();
+    g.bench_function("lu_solve_sparse", |b| {
+        b.iter(|| {
+            x.copy_from_slice(&rhs);
+            sparse.solve_in_place(black_box(&mut x))
+        })
     });
     g.finish();
 }
