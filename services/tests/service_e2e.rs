@@ -522,6 +522,36 @@ fn killed_service_resumes_on(db: &str) {
     assert!(history.iter().all(|p| p["run_id"] == run.as_str()));
 }
 
+/// Posts `csv` as a duty cycle of `asset` and waits until its run is running
+/// with progress reported (it must not finish first); the run id.
+fn post_until_running(server: &Server, key: &str, asset: &str, csv: Vec<u8>) -> String {
+    let (status, accepted) = call(
+        "POST",
+        &format!("{}/api/v1/assets/{asset}/duty-cycles", server.base),
+        Some(key),
+        Some(("text/csv", csv)),
+        None,
+    );
+    assert_eq!(status, 202, "{accepted}");
+    let run = accepted["run_id"].as_str().unwrap().to_string();
+    let start = Instant::now();
+    loop {
+        let (_, view) = get(server, &format!("/api/v1/runs/{run}"), key);
+        assert_ne!(
+            view["status"], "done",
+            "the run finished before it could be interrupted"
+        );
+        if view["status"] == "running" && view["progress"].as_f64().unwrap_or(0.0) > 0.0 {
+            return run;
+        }
+        assert!(
+            start.elapsed() < Duration::from_secs(60),
+            "the run never started: {view}"
+        );
+        std::thread::sleep(Duration::from_millis(10));
+    }
+}
+
 /// kill -9 of the server while it simulates a run (6 s of the 60 s cmm-lift
 /// duty cycle; status `running`,
 /// progress reported, its lease held by the dead process): a restarted server
@@ -551,31 +581,7 @@ fn killed_mid_run_completes_exactly_once_on(db: &str) {
     let asset = create_asset(&server, &key, "cmm-lift");
     // long enough to be seen running: the first 6 s of the 60 s duty cycle
     let csv = prefix_csv(&data("cmm-lift-duty-60s.csv"), 6.0);
-    let (status, accepted) = call(
-        "POST",
-        &format!("{}/api/v1/assets/{asset}/duty-cycles", server.base),
-        Some(&key),
-        Some(("text/csv", csv.clone())),
-        None,
-    );
-    assert_eq!(status, 202, "{accepted}");
-    let run = accepted["run_id"].as_str().unwrap().to_string();
-    let start = Instant::now();
-    loop {
-        let (_, view) = get(&server, &format!("/api/v1/runs/{run}"), &key);
-        assert_ne!(
-            view["status"], "done",
-            "the run finished before the server could be killed"
-        );
-        if view["status"] == "running" && view["progress"].as_f64().unwrap_or(0.0) > 0.0 {
-            break;
-        }
-        assert!(
-            start.elapsed() < Duration::from_secs(60),
-            "the run never started: {view}"
-        );
-        std::thread::sleep(Duration::from_millis(10));
-    }
+    let run = post_until_running(&server, &key, &asset, csv.clone());
     server.kill9();
     let runtime = tokio::runtime::Runtime::new().unwrap();
     runtime.block_on(async {
@@ -637,28 +643,7 @@ fn graceful_shutdown_stops_the_run_in_flight_and_queues_it_again() {
     let (server, _) = Server::start_with_log(&db, &[], 1, Stdio::from(log));
     let asset = create_asset(&server, &key, "cmm-lift");
     let csv = prefix_csv(&data("cmm-lift-duty-60s.csv"), 20.0);
-    let (status, accepted) = call(
-        "POST",
-        &format!("{}/api/v1/assets/{asset}/duty-cycles", server.base),
-        Some(&key),
-        Some(("text/csv", csv)),
-        None,
-    );
-    assert_eq!(status, 202, "{accepted}");
-    let run = accepted["run_id"].as_str().unwrap().to_string();
-    let start = Instant::now();
-    loop {
-        let (_, view) = get(&server, &format!("/api/v1/runs/{run}"), &key);
-        assert_ne!(view["status"], "done", "the run finished before the shutdown");
-        if view["status"] == "running" && view["progress"].as_f64().unwrap_or(0.0) > 0.0 {
-            break;
-        }
-        assert!(
-            start.elapsed() < Duration::from_secs(60),
-            "the run never started: {view}"
-        );
-        std::thread::sleep(Duration::from_millis(10));
-    }
+    let run = post_until_running(&server, &key, &asset, csv);
     let exit = server.terminate();
     assert!(exit.success(), "graceful shutdown exits with success: {exit}");
     let log = std::fs::read_to_string(&log_path).unwrap();
