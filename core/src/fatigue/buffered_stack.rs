@@ -249,7 +249,7 @@ pub fn push_reversals_branch_free<S: CycleSink + ?Sized>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fatigue::rainflow::reversals_of;
+    use crate::fatigue::rainflow::{alternating_walk, reversals_of};
 
     /// The ASTM E1049-85 three-point count pushed one reversal at a time
     /// (`push_reversal`, checked against Table 4 in `rainflow`): cycles in
@@ -279,18 +279,7 @@ mod tests {
     /// end anywhere in a run.
     #[test]
     fn buffered_push_equals_single_pushes() {
-        let mut bits: u64 = 0x9e37_79b9_7f4a_7c15;
-        let mut value = 0.0;
-        let values: Vec<f64> = (0..3000)
-            .map(|i| {
-                bits ^= bits << 13;
-                bits ^= bits >> 7;
-                bits ^= bits << 17;
-                let step = f64::from((bits % 9) as u32 + 1);
-                value += if i % 2 == 0 { step } else { -step };
-                value
-            })
-            .collect();
+        let values = alternating_walk(3000);
         let all = reversals_of(&values);
         let expected = single_pushes(&all);
         for block in [1, 2, 3, 7, 255, 256, 257, 1024, 3000] {

@@ -134,6 +134,24 @@ pub(crate) fn reversals_of(values: &[f64]) -> Vec<Reversal> {
         .collect()
 }
 
+/// `n` values alternating up and down by pseudo-random steps of 1 to 9
+/// (xorshift), so every value is a reversal (test input).
+#[cfg(test)]
+pub(crate) fn alternating_walk(n: usize) -> Vec<f64> {
+    let mut bits: u64 = 0x9e37_79b9_7f4a_7c15;
+    let mut value = 0.0;
+    (0..n)
+        .map(|i| {
+            bits ^= bits << 13;
+            bits ^= bits >> 7;
+            bits ^= bits << 17;
+            let step = f64::from((bits % 9) as u32 + 1);
+            value += if i % 2 == 0 { step } else { -step };
+            value
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -183,18 +201,7 @@ mod tests {
     /// a pseudo-random reversal sequence into a prefix pushed singly and a block.
     #[test]
     fn block_push_equals_single_pushes() {
-        let mut bits: u64 = 0x9e37_79b9_7f4a_7c15;
-        let mut value = 0.0;
-        let values: Vec<f64> = (0..200)
-            .map(|i| {
-                bits ^= bits << 13;
-                bits ^= bits >> 7;
-                bits ^= bits << 17;
-                let step = f64::from((bits % 9) as u32 + 1);
-                value += if i % 2 == 0 { step } else { -step };
-                value
-            })
-            .collect();
+        let values = alternating_walk(200);
         let all = reversals_of(&values);
         let mut single_stack = Vec::new();
         let mut single = Vec::new();
