@@ -691,6 +691,63 @@ fn graceful_shutdown_stops_the_run_in_flight_and_queues_it_again() {
     assert_eq!(history.len(), hot_spots, "one damage point per hot spot: {life}");
 }
 
+/// A reader that closes stdout before the service prints its banner (a
+/// harness that read the lines it wanted, `| head -1`) does not take the
+/// service down: it keeps answering and exits with success on SIGTERM. Before
+/// the banner became one write whose broken pipe is only logged, the third
+/// line of `serve --demo` panicked the process when the test harness had
+/// already dropped its end after two lines.
+#[test]
+fn a_closed_stdout_does_not_stop_the_service() {
+    let dir = TempDir::new("closed-stdout");
+    let port = std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port();
+    let addr = format!("127.0.0.1:{port}");
+    let log_path = dir.0.join("serve.log");
+    let mut child = Command::new(BIN)
+        .args([
+            "serve",
+            "--demo",
+            "--workers",
+            "1",
+            "--addr",
+            &addr,
+            "--database",
+            &dir.database(),
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::from(std::fs::File::create(&log_path).unwrap()))
+        .spawn()
+        .expect("hydrotwin serve starts");
+    drop(child.stdout.take());
+    let server = Server {
+        child,
+        base: format!("http://{addr}"),
+    };
+    let started = Instant::now();
+    let healthy = loop {
+        let up = agent()
+            .get(&format!("{}/healthz", server.base))
+            .call()
+            .map(|r| r.status().as_u16() == 200);
+        if matches!(up, Ok(true)) || started.elapsed() > Duration::from_secs(60) {
+            break up.is_ok();
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    };
+    let log = || std::fs::read_to_string(&log_path).unwrap_or_default();
+    assert!(healthy, "no /healthz answer within 60 s:\n{}", log());
+    std::thread::sleep(Duration::from_millis(500));
+    let (status, _) = call("GET", &format!("{}/healthz", server.base), None, None, None);
+    assert_eq!(status, 200, "{}", log());
+    let exit = server.terminate();
+    assert!(exit.success(), "exit {exit}:\n{}", log());
+    assert!(log().contains("could not be printed on stdout"), "{}", log());
+}
+
 /// The first `seconds` of a recorded duty cycle (epoch time column `t`).
 fn prefix_csv(file: &Path, seconds: f64) -> Vec<u8> {
     let text = std::fs::read_to_string(file).unwrap();

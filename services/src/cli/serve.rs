@@ -73,13 +73,28 @@ pub fn run(args: &ServeArgs) -> anyhow::Result<String> {
     };
     let runtime = tokio::runtime::Runtime::new()?;
     runtime.block_on(serve(config, |addr, demo_key| {
-        use std::io::Write;
-        println!("listening on http://{addr}");
-        if let Some(key) = demo_key {
-            println!("demo tenant key: {key}");
-            println!("try: curl -H 'Authorization: Bearer {key}' http://{addr}/api/v1/assets");
+        if let Err(error) = print_banner(&mut std::io::stdout().lock(), addr, demo_key) {
+            tracing::warn!(%error, "the address could not be printed on stdout; the service goes on");
         }
-        let _ = std::io::stdout().flush();
     }))?;
     Ok("stopped".into())
+}
+
+/// Prints where the service listens (and the demo key) in one write: a reader
+/// that closes stdout after the lines it wants (a test harness, `| head -1`)
+/// must not take the service down with a broken pipe.
+fn print_banner(
+    out: &mut impl std::io::Write,
+    addr: std::net::SocketAddr,
+    demo_key: Option<&str>,
+) -> std::io::Result<()> {
+    let mut banner = format!("listening on http://{addr}\n");
+    if let Some(key) = demo_key {
+        banner.push_str(&format!("demo tenant key: {key}\n"));
+        banner.push_str(&format!(
+            "try: curl -H 'Authorization: Bearer {key}' http://{addr}/api/v1/assets\n"
+        ));
+    }
+    out.write_all(banner.as_bytes())?;
+    out.flush()
 }
