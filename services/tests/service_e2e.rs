@@ -150,29 +150,17 @@ fn agent() -> ureq::Agent {
     ureq::Agent::new_with_config(ureq::config::Config::builder().http_status_as_error(false).build())
 }
 
-/// Status and body (JSON or text) of a request, each on a new connection; a
-/// GET whose connection is refused or reset while runs saturate the machine
-/// is retried (up to 5 times, 200 ms apart).
+/// Status and body (JSON or text) of a request.
 fn call(method: &str, url: &str, key: Option<&str>, body: Option<(&str, Vec<u8>)>, idem: Option<&str>) -> (u16, Value) {
     let agent = agent();
     let auth = key.map(|k| format!("Bearer {k}"));
     let response = match method {
         "GET" => {
-            let mut attempt = 0;
-            loop {
-                let mut r = agent.get(url);
-                if let Some(a) = &auth {
-                    r = r.header("Authorization", a);
-                }
-                match r.call() {
-                    Err(ureq::Error::Io(e)) if attempt < 5 => {
-                        attempt += 1;
-                        eprintln!("GET {url}: {e}; retrying");
-                        std::thread::sleep(Duration::from_millis(200));
-                    }
-                    other => break other,
-                }
+            let mut r = agent.get(url);
+            if let Some(a) = &auth {
+                r = r.header("Authorization", a);
             }
+            r.call()
         }
         _ => {
             let mut r = agent.post(url);
