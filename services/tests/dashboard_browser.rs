@@ -407,27 +407,15 @@ impl DemoServer {
     }
 
     /// GET of the JSON API with the demo key, on a new connection each time
-    /// (no pooled connection outlives a server); a connection refused or
-    /// reset while the demo runs saturate the machine is retried.
+    /// (no pooled connection outlives a server).
     fn api(&self, path: &str) -> Value {
         let url = format!("{}/api/v1{path}", self.base);
-        let mut attempt = 0;
-        let response = loop {
-            let agent = ureq::Agent::new_with_config(ureq::config::Config::builder().max_idle_connections(0).build());
-            match agent
-                .get(&url)
-                .header("Authorization", &format!("Bearer {}", self.key))
-                .call()
-            {
-                Ok(response) => break response,
-                Err(ureq::Error::Io(e)) if attempt < 5 => {
-                    attempt += 1;
-                    eprintln!("GET {path}: {e}; retrying");
-                    std::thread::sleep(Duration::from_millis(200));
-                }
-                Err(e) => panic!("GET {path}: {e}"),
-            }
-        };
+        let agent = ureq::Agent::new_with_config(ureq::config::Config::builder().max_idle_connections(0).build());
+        let response = agent
+            .get(&url)
+            .header("Authorization", &format!("Bearer {}", self.key))
+            .call()
+            .unwrap_or_else(|e| panic!("GET {path}: {e}"));
         serde_json::from_str(&response.into_body().read_to_string().expect("body")).expect("JSON")
     }
 
