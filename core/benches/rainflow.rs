@@ -36,7 +36,9 @@ use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use hydrotwin_core::fatigue::buffered_stack::{CycleBuffer, push_reversals_branch_free};
 use hydrotwin_core::fatigue::counter::first_non_finite;
 use hydrotwin_core::fatigue::rainflow::push_reversals;
-use hydrotwin_core::fatigue::{Cycle, RainflowCounter, Reversal, ReversalDetector, extract_reversals};
+use hydrotwin_core::fatigue::{
+    Cycle, CycleSink, RainflowCounter, Reversal, ReversalDetector, RollbackSink, extract_reversals,
+};
 
 const SAMPLES: usize = 10_000_000;
 
@@ -54,6 +56,34 @@ fn random_walk(n: usize) -> Vec<f64> {
             x
         })
         .collect()
+}
+
+/// The sink of every count below: total count and largest range. As a sum
+/// it rolls back by a copy, so [`RainflowCounter::feed_transactional`] takes it.
+#[derive(Default)]
+struct Summary {
+    count: f64,
+    largest: f64,
+}
+
+impl CycleSink for Summary {
+    #[inline(always)]
+    fn cycle(&mut self, c: &Cycle) {
+        self.count += c.count;
+        self.largest = self.largest.max(c.range);
+    }
+}
+
+impl RollbackSink for Summary {
+    type Checkpoint = (f64, f64);
+
+    fn checkpoint(&self) -> (f64, f64) {
+        (self.count, self.largest)
+    }
+
+    fn roll_back(&mut self, (count, largest): (f64, f64)) {
+        (self.count, self.largest) = (count, largest);
+    }
 }
 
 fn bench(c: &mut Criterion) {
@@ -74,6 +104,19 @@ fn bench(c: &mut Criterion) {
             counter.feed(black_box(&signal), &mut sink).expect("finite signal");
             counter.residue_cycles(&mut sink);
             black_box((count, largest))
+        })
+    });
+    // One pass: each block checked for non-finite samples while in cache,
+    // then counted; a rollback sink makes a late error undoable.
+    group.bench_function("count_transactional", |b| {
+        b.iter(|| {
+            let mut counter = RainflowCounter::new(0.0).expect("valid gate");
+            let mut sink = Summary::default();
+            counter
+                .feed_transactional(black_box(&signal), &mut sink)
+                .expect("finite signal");
+            counter.residue_cycles(&mut sink);
+            black_box((sink.count, sink.largest))
         })
     });
     // The counter's own steps with the slice stack in place of the buffered

@@ -74,9 +74,14 @@ impl FatigueAccumulator {
         })
     }
 
-    /// Counts the next samples (MPa). On error nothing changes.
+    /// Counts the next samples (MPa). On error nothing changes. The Miner
+    /// sum is the counter's only sink, so the samples are checked while they
+    /// are counted ([`RainflowCounter::feed_transactional`]).
     pub fn feed(&mut self, samples: &[f64]) -> Result<(), FatigueError> {
-        self.feed_observed(samples, &mut |_: &Cycle| {})
+        let saved = self.counter.state().clone();
+        let mut miner = Miner::new(&self.model, self.closed);
+        let fed = self.counter.feed_transactional(samples, &mut miner);
+        self.settle(saved, fed.and(miner.finish()))
     }
 
     /// [`Self::feed`], also handing every closed cycle to `observer`
@@ -92,7 +97,12 @@ impl FatigueAccumulator {
             miner.cycle(c);
             observer.cycle(c);
         });
-        match fed.and(miner.finish()) {
+        self.settle(saved, fed.and(miner.finish()))
+    }
+
+    /// Keeps the new closed sum, or goes back to the counter state `saved`.
+    fn settle(&mut self, saved: RainflowState, outcome: Result<DamageSum, FatigueError>) -> Result<(), FatigueError> {
+        match outcome {
             Ok(closed) => {
                 self.closed = closed;
                 Ok(())
@@ -199,6 +209,24 @@ mod tests {
             Err(FatigueError::MeanStressAboveUltimate { .. })
         ));
         assert_eq!(acc.state(), before);
+    }
+
+    /// A NaN late in a long duty cycle (blocks after cycles were counted
+    /// into the Miner sum) fails the feed and leaves the accumulator as it was.
+    #[test]
+    fn late_non_finite_sample_changes_nothing() {
+        let mut acc = FatigueAccumulator::new(model(), 0.0).unwrap();
+        acc.feed(&history()[..500]).unwrap();
+        let before = acc.state();
+        let mut duty_cycle = history();
+        duty_cycle[2900] = f64::NAN;
+        assert!(matches!(
+            acc.feed(&duty_cycle),
+            Err(FatigueError::NonFiniteSample { index: 3400, .. })
+        ));
+        assert_eq!(acc.state(), before);
+        acc.feed(&history()[..2900]).unwrap();
+        assert!(acc.state().closed.damage > before.closed.damage);
     }
 
     #[test]

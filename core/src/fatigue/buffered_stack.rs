@@ -198,7 +198,77 @@ pub fn push_reversals_branch_free<S: CycleSink + ?Sized>(
     let Some(top) = stack.pop() else { return };
     let depth = stack.len();
     stack.resize(depth + rest.len() + 2, Reversal::default());
-    let slice = &mut stack[..];
+    let (depth, top) = push_on_slice(stack, depth, top, rest, sink, buffer);
+    stack.truncate(depth);
+    stack.push(top);
+}
+
+/// The stack as the streaming counter holds it while it counts a chunk: the
+/// entries `slots[..len]`, in a slice that only grows, so that no block of
+/// reversals pays for making room (a `Vec` resized and truncated per block
+/// writes every slot it adds).
+#[derive(Debug, Clone, Default)]
+pub struct WorkStack {
+    slots: Vec<Reversal>,
+    len: usize,
+}
+
+impl WorkStack {
+    /// Starts from a saved stack (oldest first).
+    pub fn load(&mut self, stack: &[Reversal]) {
+        if self.slots.len() < stack.len() {
+            self.slots.resize(stack.len(), Reversal::default());
+        }
+        self.slots[..stack.len()].copy_from_slice(stack);
+        self.len = stack.len();
+    }
+
+    /// Writes the stack back (oldest first).
+    pub fn store(&self, stack: &mut Vec<Reversal>) {
+        stack.clear();
+        stack.extend_from_slice(&self.slots[..self.len]);
+    }
+
+    /// [`push_reversals_branch_free`] on this stack: the same cycles, order
+    /// and stack as pushing the reversals one at a time.
+    pub fn push<S: CycleSink + ?Sized>(&mut self, reversals: &[Reversal], sink: &mut S, buffer: &mut CycleBuffer) {
+        let mut rest = reversals;
+        // Below two entries a push closes nothing (ASTM step 2 needs X and Y).
+        while self.len < 2 {
+            let Some((&r, tail)) = rest.split_first() else {
+                return;
+            };
+            if self.slots.len() <= self.len {
+                self.slots.resize(self.len + 1, Reversal::default());
+            }
+            self.slots[self.len] = r;
+            self.len += 1;
+            rest = tail;
+        }
+        let depth = self.len - 1;
+        let top = self.slots[depth];
+        let room = depth + rest.len() + 2;
+        if self.slots.len() < room {
+            self.slots.resize(room, Reversal::default());
+        }
+        let (depth, top) = push_on_slice(&mut self.slots, depth, top, rest, sink, buffer);
+        self.slots[depth] = top;
+        self.len = depth + 1;
+    }
+}
+
+/// The runs of [`push_reversals_branch_free`] with `top` on top of
+/// `slice[..depth]` (`depth >= 1`, `slice.len() >= depth + rest.len() + 2`);
+/// returns the depth and top left.
+#[inline(always)]
+fn push_on_slice<S: CycleSink + ?Sized>(
+    slice: &mut [Reversal],
+    depth: usize,
+    top: Reversal,
+    rest: &[Reversal],
+    sink: &mut S,
+    buffer: &mut CycleBuffer,
+) -> (usize, Reversal) {
     let mut at = Top {
         depth,
         top,
@@ -242,8 +312,7 @@ pub fn push_reversals_branch_free<S: CycleSink + ?Sized>(
         };
         backlog.deliver_rest(sink);
     }
-    stack.truncate(at.depth);
-    stack.push(at.top);
+    (at.depth, at.top)
 }
 
 #[cfg(test)]
@@ -284,6 +353,27 @@ mod tests {
         let expected = single_pushes(&all);
         for block in [1, 2, 3, 7, 255, 256, 257, 1024, 3000] {
             assert_eq!(buffered_pushes(&all, block), expected, "blocks of {block}");
+        }
+    }
+
+    /// The counter's work stack, loaded from a saved stack part way and fed
+    /// in blocks that end anywhere in a run: the cycles, order and stack of
+    /// single pushes (ASTM E1049-85 steps 2-5).
+    #[test]
+    fn work_stack_equals_single_pushes() {
+        let all = reversals_of(&alternating_walk(3000));
+        let expected = single_pushes(&all);
+        for (split, block) in [(0, 1), (1, 7), (2, 256), (500, 257), (1999, 1024)] {
+            let (mut cycles, stack) = single_pushes(&all[..split]);
+            let mut work = WorkStack::default();
+            work.load(&stack);
+            let mut buffer = CycleBuffer::default();
+            for run in all[split..].chunks(block) {
+                work.push(run, &mut cycles, &mut buffer);
+            }
+            let mut stack = Vec::new();
+            work.store(&mut stack);
+            assert_eq!((cycles, stack), expected, "split {split}, blocks of {block}");
         }
     }
 

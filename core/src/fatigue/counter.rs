@@ -14,9 +14,10 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::buffered_stack::{CycleBuffer, push_reversals_branch_free};
-use super::cycle::{CycleSink, Reversal};
+use super::buffered_stack::{CycleBuffer, WorkStack};
+use super::cycle::{CycleSink, Reversal, RollbackSink};
 use super::error::{FatigueError, non_negative};
+pub use super::finite::first_non_finite;
 use super::rainflow::{count_residue, push_reversal};
 use super::reversals::ReversalDetector;
 
@@ -64,6 +65,8 @@ pub struct RainflowCounter {
     state: RainflowState,
     buffer: Vec<Reversal>,
     cycles: CycleBuffer,
+    /// The stack while a chunk is counted (copied from and back to `state`).
+    work: WorkStack,
 }
 
 impl RainflowCounter {
@@ -83,6 +86,7 @@ impl RainflowCounter {
             state,
             buffer: vec![Reversal::default(); BLOCK + 1],
             cycles: CycleBuffer::default(),
+            work: WorkStack::default(),
         })
     }
 
@@ -104,20 +108,64 @@ impl RainflowCounter {
     /// Counts the next chunk of the history; closed cycles go to `sink` in
     /// counting order. A non-finite sample is an error that leaves the state
     /// untouched and sends nothing to `sink`: the whole chunk is checked
-    /// before any of it is counted, since a cycle handed to the sink cannot
-    /// be taken back.
+    /// before any of it is counted, since a cycle handed to an arbitrary sink
+    /// cannot be taken back. [`Self::feed_transactional`] keeps the same
+    /// promise in one pass over the chunk for sinks that can roll back.
     pub fn feed<S: CycleSink + ?Sized>(&mut self, samples: &[f64], sink: &mut S) -> Result<(), FatigueError> {
         if let Some(k) = first_non_finite(samples) {
-            return Err(FatigueError::NonFiniteSample {
-                index: self.samples_seen() + k as u64,
-                value: samples[k],
-            });
+            return Err(self.non_finite(samples, k));
         }
+        self.work.load(&self.state.stack);
         for block in samples.chunks(BLOCK) {
-            let n = self.state.detector.extract(block, &mut self.buffer);
-            push_reversals_branch_free(&mut self.state.stack, &self.buffer[..n], sink, &mut self.cycles);
+            self.count_block(block, sink);
         }
+        self.work.store(&mut self.state.stack);
         Ok(())
+    }
+
+    /// [`Self::feed`] with the same cycles and the same promise: a
+    /// non-finite sample is an error that leaves the state untouched and
+    /// leaves `sink` as it was before the call. The samples are checked as
+    /// they are counted (word by word without a gate, block by block with
+    /// one), so the chunk is read from memory once; a non-finite sample
+    /// found after cycles went out rolls `sink` back to its checkpoint and
+    /// the detector back to its saved copy (the stack is only written back
+    /// to the state at the end).
+    pub fn feed_transactional<S: RollbackSink + ?Sized>(
+        &mut self,
+        samples: &[f64],
+        sink: &mut S,
+    ) -> Result<(), FatigueError> {
+        let checkpoint = sink.checkpoint();
+        let detector = self.state.detector.clone();
+        self.work.load(&self.state.stack);
+        for (b, block) in samples.chunks(BLOCK).enumerate() {
+            match self.state.detector.extract_checked(block, &mut self.buffer) {
+                Ok(n) => self.work.push(&self.buffer[..n], sink, &mut self.cycles),
+                Err(k) => {
+                    self.state.detector = detector;
+                    sink.roll_back(checkpoint);
+                    return Err(self.non_finite(samples, b * BLOCK + k));
+                }
+            }
+        }
+        self.work.store(&mut self.state.stack);
+        Ok(())
+    }
+
+    /// One block of finite samples: its reversals onto the work stack.
+    #[inline(always)]
+    fn count_block<S: CycleSink + ?Sized>(&mut self, block: &[f64], sink: &mut S) {
+        let n = self.state.detector.extract(block, &mut self.buffer);
+        self.work.push(&self.buffer[..n], sink, &mut self.cycles);
+    }
+
+    /// The error for the non-finite sample `samples[k]` of the chunk being fed.
+    fn non_finite(&self, samples: &[f64], k: usize) -> FatigueError {
+        FatigueError::NonFiniteSample {
+            index: self.samples_seen() + k as u64,
+            value: samples[k],
+        }
     }
 
     /// The open reversals: unmatched reversals and the last extreme reached
@@ -140,20 +188,6 @@ impl RainflowCounter {
         count_residue(&stack, sink);
         stack
     }
-}
-
-/// Index of the first non-finite sample; a branch-free scan per block so the
-/// check vectorises. [`RainflowCounter::feed`] runs it over the whole chunk
-/// before counting any of it.
-pub fn first_non_finite(samples: &[f64]) -> Option<usize> {
-    const SCAN: usize = 1024;
-    for (b, block) in samples.chunks(SCAN).enumerate() {
-        let all_finite = block.iter().fold(true, |ok, x| ok & x.is_finite());
-        if !all_finite {
-            return block.iter().position(|x| !x.is_finite()).map(|k| b * SCAN + k);
-        }
-    }
-    None
 }
 
 #[cfg(test)]
@@ -228,6 +262,40 @@ mod tests {
         let err = counter.feed(&[3.0, f64::NAN], &mut cycles).unwrap_err();
         assert!(matches!(err, FatigueError::NonFiniteSample { index: 4, .. }));
         assert_eq!(counter.state(), &before);
+    }
+
+    /// The one-pass feed finds a NaN or an infinity blocks after the first
+    /// (inside a 64-sample word, at a block start, as the last sample; with
+    /// and without a gate): the error names its global index, the state is
+    /// unchanged and the sink holds exactly what it held before the call,
+    /// though cycles of the earlier blocks had reached it.
+    #[test]
+    fn non_finite_sample_in_a_later_block_is_rolled_back() {
+        let walk: Vec<f64> = (0..5 * BLOCK).map(|i| ((i * 7919) % 101) as f64).collect();
+        let rest = walk.len() - (BLOCK + 3);
+        for (bad, gate, at) in [
+            (f64::NAN, 0.0, 2 * BLOCK + 17),
+            (f64::INFINITY, 0.0, rest - 1),
+            (f64::NEG_INFINITY, 0.0, 3 * BLOCK),
+            (f64::NAN, 0.5, 2 * BLOCK + 17),
+            (f64::INFINITY, 0.5, rest - 1),
+        ] {
+            let mut counter = RainflowCounter::new(gate).unwrap();
+            let mut cycles = Vec::new();
+            counter.feed_transactional(&walk[..BLOCK + 3], &mut cycles).unwrap();
+            let (before, kept) = (counter.state().clone(), cycles.clone());
+            let mut chunk = walk[BLOCK + 3..].to_vec();
+            chunk[at] = bad;
+            let mut probe = cycles.clone();
+            counter.feed(&chunk[..at], &mut probe).unwrap();
+            assert!(probe.len() > kept.len() + 100, "earlier blocks close cycles");
+            counter = RainflowCounter::from_state(before.clone()).unwrap();
+            let err = counter.feed_transactional(&chunk, &mut cycles).unwrap_err();
+            let index = (BLOCK + 3 + at) as u64;
+            assert!(matches!(err, FatigueError::NonFiniteSample { index: i, .. } if i == index));
+            assert_eq!(counter.state(), &before);
+            assert_eq!(cycles, kept);
+        }
     }
 
     /// Residue damage must not count twice: reporting the residue leaves the
@@ -536,6 +604,30 @@ mod tests {
             let expected = plain_astm_three_point(&samples, 0.0);
             prop_assert_eq!(count_chunked(&samples, 0.0, &sizes), expected.clone());
             prop_assert_eq!(count_whole(&samples, 0.0), expected);
+        }
+
+        /// The one-pass feed (block checked, then counted) in random chunks,
+        /// the state saved and restored between them, gives exactly the
+        /// cycles of the plain ASTM E1049-85 three-point count.
+        #[test]
+        fn transactional_feed_equals_plain_astm_three_point(samples in prop_oneof![signal_with_plateaus(), long_walk()],
+                                                          sizes in prop::collection::vec(1usize..5000, 1..6),
+                                                          gate in prop::sample::select(vec![0.0, 0.5, 2.0])) {
+            let expected = plain_astm_three_point(&samples, gate);
+            let mut counter = RainflowCounter::new(gate).unwrap();
+            let mut cycles = Vec::new();
+            let mut rest = &samples[..];
+            let mut k = 0;
+            while !rest.is_empty() {
+                let n = sizes[k % sizes.len()].min(rest.len());
+                counter.feed_transactional(&rest[..n], &mut cycles).unwrap();
+                rest = &rest[n..];
+                k += 1;
+                let saved = serde_json::to_string(counter.state()).unwrap();
+                counter = RainflowCounter::from_state(serde_json::from_str(&saved).unwrap()).unwrap();
+            }
+            counter.residue_cycles(&mut cycles);
+            prop_assert_eq!(cycles, expected);
         }
 
         /// With a hysteresis gate every counted range exceeds the gate.

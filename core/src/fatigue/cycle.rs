@@ -65,3 +65,28 @@ impl CycleSink for Vec<Cycle> {
         self.push(*cycle)
     }
 }
+
+/// A sink that can take back every cycle it received after a checkpoint.
+/// [`super::RainflowCounter::feed_transactional`] needs it to check the
+/// samples block by block while counting (one pass over the chunk) and still
+/// undo a chunk that turns out to hold a non-finite sample. Sums and lists
+/// are cheap to mark: a copy of the sums, the length of the list.
+pub trait RollbackSink: CycleSink {
+    type Checkpoint;
+    /// Marks what the sink holds now.
+    fn checkpoint(&self) -> Self::Checkpoint;
+    /// Forgets every cycle received since `to` was taken.
+    fn roll_back(&mut self, to: Self::Checkpoint);
+}
+
+impl RollbackSink for Vec<Cycle> {
+    type Checkpoint = usize;
+
+    fn checkpoint(&self) -> usize {
+        self.len()
+    }
+
+    fn roll_back(&mut self, to: usize) {
+        self.truncate(to);
+    }
+}

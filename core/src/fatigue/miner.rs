@@ -7,7 +7,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::cycle::{Cycle, CycleSink};
+use super::cycle::{Cycle, CycleSink, RollbackSink};
 use super::damage_model::DamageModel;
 use super::error::FatigueError;
 
@@ -55,6 +55,22 @@ impl CycleSink for Miner<'_> {
             Err(e) => {
                 self.error.get_or_insert(e);
             }
+        }
+    }
+}
+
+/// The checkpoint is the sum and whether an error had been met.
+impl RollbackSink for Miner<'_> {
+    type Checkpoint = (DamageSum, bool);
+
+    fn checkpoint(&self) -> (DamageSum, bool) {
+        (self.sum, self.error.is_some())
+    }
+
+    fn roll_back(&mut self, (sum, had_error): (DamageSum, bool)) {
+        self.sum = sum;
+        if !had_error {
+            self.error = None;
         }
     }
 }

@@ -26,6 +26,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::cycle::Reversal;
+use super::finite::{all_finite, first_non_finite};
 
 /// Samples per bit-mask word of the ungated extraction.
 const WORD: usize = 64;
@@ -79,6 +80,33 @@ impl ReversalDetector {
             self.extract_gated(rest, &mut out[n..n + rest.len() + 1])
         };
         n + m
+    }
+
+    /// [`Self::extract`] for samples not yet checked: `Err(k)` if
+    /// `samples[k]` is the first non-finite sample, and then the detector is
+    /// left part way through `samples` (the caller restores a saved copy).
+    /// Without a gate each word is checked as it is read, so the samples
+    /// come from memory once and in step with the counting.
+    #[inline]
+    pub fn extract_checked(&mut self, samples: &[f64], out: &mut [Reversal]) -> Result<usize, usize> {
+        if self.hysteresis != 0.0 || self.direction == 0 {
+            return match first_non_finite(samples) {
+                Some(k) => Err(k),
+                None => Ok(self.extract(samples, out)),
+            };
+        }
+        let (words, tail) = samples.as_chunks::<WORD>();
+        let mut m = 0;
+        for (w, word) in words.iter().enumerate() {
+            if !all_finite(word) {
+                return Err(w * WORD + first_non_finite(word).unwrap_or(0));
+            }
+            m += self.extract_word(word, &mut out[m..m + WORD + 1]);
+        }
+        if let Some(k) = first_non_finite(tail) {
+            return Err(words.len() * WORD + k);
+        }
+        Ok(m + self.extract_samples(tail, &mut out[m..m + tail.len() + 1]))
     }
 
     /// Gate 0: whole words through the bit masks, the remainder per sample.

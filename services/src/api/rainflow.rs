@@ -39,7 +39,7 @@ pub fn cycles_of(stress_mpa: &[f64]) -> Result<Vec<Cycle>, String> {
     let mut counter = RainflowCounter::new(HYSTERESIS_MPA).map_err(|e| e.to_string())?;
     let mut cycles = Vec::new();
     counter
-        .feed(stress_mpa, &mut |c: &Cycle| cycles.push(*c))
+        .feed_transactional(stress_mpa, &mut cycles)
         .map_err(|e| e.to_string())?;
     counter.residue_cycles(&mut |c: &Cycle| cycles.push(*c));
     Ok(cycles)

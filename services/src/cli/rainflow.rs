@@ -32,7 +32,7 @@ pub fn run(args: &RainflowArgs) -> anyhow::Result<String> {
     let mut counter = RainflowCounter::new(args.history.hysteresis)?;
     let mut cycles = Vec::new();
     for chunk in samples.chunks(args.history.chunk()) {
-        counter.feed(chunk, &mut cycles)?;
+        counter.feed_transactional(chunk, &mut cycles)?;
     }
     let residue = counter.residue_cycles(&mut cycles);
     let output = RainflowOutput { cycles, residue };
