@@ -158,6 +158,19 @@ fn bench(c: &mut Criterion) {
             black_box(n)
         })
     });
+    // ... the same extraction checking each word as it reads it (what
+    // `feed_transactional` runs), ...
+    group.bench_function("reversal_extraction_checked", |b| {
+        let mut buf = vec![Reversal::default(); 4097];
+        b.iter(|| {
+            let mut d = ReversalDetector::new(0.0);
+            let mut n = 0;
+            for block in black_box(&signal).chunks(4096) {
+                n += d.extract_checked(block, &mut buf).expect("finite signal");
+            }
+            black_box(n)
+        })
+    });
     // The stack reduction part alone, over the reversals extracted beforehand
     // and pushed in blocks as the counter does.
     group.bench_function("stack_reduction_only", |b| {

@@ -16,26 +16,20 @@ pub fn first_non_finite(samples: &[f64]) -> Option<usize> {
     None
 }
 
-/// Whether every sample of a word is finite: `x * 0` is a zero for a finite
-/// `x` and NaN for an infinity or a NaN, so four running sums of it stay zero
-/// exactly when all samples are finite (two vector multiplies and adds per
-/// four samples, no compare per sample).
+/// Whether every sample of a word is finite: one branch-free fold, so the
+/// check vectorises (a mask and a compare per two samples).
 #[inline(always)]
 pub fn all_finite<const N: usize>(word: &[f64; N]) -> bool {
-    let mut sums = [0.0f64; 4];
-    for (j, &x) in word.iter().enumerate() {
-        sums[j % 4] += x * 0.0;
-    }
-    (sums[0] + sums[1]) + (sums[2] + sums[3]) == 0.0
+    word.iter().fold(true, |ok, x| ok & x.is_finite())
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    /// IEEE 754: x * 0 is a zero for every finite x (the largest, the
-    /// smallest subnormal, signed zeros) and NaN for +-inf and NaN, at any
-    /// position of the word.
+    /// Every finite value (the largest, the smallest subnormal, signed
+    /// zeros) passes; +-inf and NaN fail at any position of the word, and
+    /// the scan names the position.
     #[test]
     fn word_check_finds_every_non_finite_value_anywhere() {
         let mut word = [0.0f64; 64];
