@@ -3,33 +3,46 @@
 //! array, in the same run.
 //!
 //! Figures (criterion medians, all from one run, one thread; AMD EPYC (Zen 1)
-//! 2-core VM shared with other builds, load average 7.1-7.5, so the
-//! wall-clock times are about twice those of a quiet machine and the ratios
-//! to `sum_baseline` are what carries over):
+//! 2-core VM shared with other builds, load average 2.9):
 //!
 //! | bench                                      | median   | / sum | M samples/s |
 //! |--------------------------------------------|----------|-------|-------------|
-//! | sum_baseline                               | 22.4 ms  | 1.0   | 447         |
-//! | count_from_raw_samples                     | 135.9 ms | 6.1   | 74          |
-//! | count_with_slice_stack                     | 147.3 ms | 6.6   | 68          |
-//! | finite_check_only                          | 15.1 ms  | 0.67  | 663         |
-//! | reversal_extraction_only                   | 36.5 ms  | 1.6   | 274         |
-//! | stack_reduction_only (slice stack)         | 92.5 ms  | 4.1   | 5.0 M reversals |
-//! | stack_reduction_branch_free_first_closure  | 86.5 ms  | 3.9   | 5.0 M reversals |
+//! | sum_baseline                               | 11.42 ms | 1.0   | 875         |
+//! | count_transactional (one pass)             | 61.51 ms | 5.4   | 163         |
+//! | count_from_raw_samples (`feed`, two passes)| 73.91 ms | 6.5   | 135         |
+//! | count_with_slice_stack                     | 75.51 ms | 6.6   | 132         |
+//! | finite_check_only                          | 8.05 ms  | 0.70  | 1242        |
+//! | reversal_extraction_only                   | 19.46 ms | 1.70  | 514         |
+//! | reversal_extraction_checked                | 22.62 ms | 1.98  | 442         |
+//! | stack_reduction_only (slice stack)         | 49.50 ms | 4.3   | 5.0 M reversals |
+//! | stack_reduction_branch_free_first_closure  | 45.31 ms | 3.97  | 5.0 M reversals |
 //!
-//! Before the bit-mask extraction and the two stacks (load 6): sum 12.4 ms,
-//! count 92.4 ms (7.5x), extraction 35.4 ms (2.9x), stack 87.7 ms (7.1x).
-//! The target (>= 200 M samples/s and <= 4x the sum) is not met. What limits
-//! it: `feed` checks the whole chunk for non-finite samples before counting
-//! any of it (it promises that an error sends nothing to the sink), a
-//! separate pass over the 80 MB that costs 0.7x the sum by itself; the
-//! extraction still costs 1.6x the sum (the 64-bit masks are built by
-//! compares that vectorise only partly on the SSE2 baseline, then one loop
-//! step per reversal); and the stack's "does X >= Y close a cycle?" is a
-//! coin toss per reversal (60 % none, 40 % at least one): the slice stack
-//! pays about one misprediction every two reversals, and the branch-free
-//! first closure spends nearly as much on its ~50 instructions per reversal
-//! (6 stores: the pushed top and the candidate cycle) as it saves.
+//! The target (>= 200 M samples/s and <= 4x the sum) is not met. `feed`
+//! promises that an error sends nothing to the sink, so it checks the whole
+//! chunk for non-finite samples first, a separate memory-bound pass over the
+//! 80 MB (0.7x the sum). `feed_transactional` keeps the same promise for
+//! sinks that can roll back (sums, lists): each 64-sample word is checked as
+//! the extraction reads it and a late error rolls the sink back, so the
+//! samples come from memory once and in step with the counting: 17 % less
+//! time than `feed`. What limits it now is the stack: the branch-free stack
+//! alone, over reversals extracted beforehand, costs 3.97x the sum, the whole
+//! 4x budget. Its "does X >= Y close a cycle?" is a coin toss per reversal
+//! (60 % none, 40 % at least one), so the slice stack pays about one
+//! misprediction every two reversals, and the branch-free first closure
+//! spends about 70 instructions per reversal (loads of the three entries
+//! below the top, the pushed top and the candidate cycle stored, one cycle
+//! of the previous run delivered to the sink) on one dependency chain
+//! through the stack depth. The extraction adds 1.7x (2.0x with the word
+//! check): the bit masks are built by compares and variable shifts (no
+//! movmsk without `unsafe` on the SSE2 baseline), then one loop step per
+//! reversal whose exit mispredicts once per word. Splitting a block into
+//! parts counted on independent stacks (to overlap their chains) and then
+//! reducing the residues does give the right cycles in random trials, but not
+//! in counting order: with residue (0, 4) before it, the part (1, 6, 2, 7)
+//! counted alone closes (6, 2) at 7 and leaves (1, 7), whose merge with the
+//! residue closes (4, 1) after it; the whole history closes (4, 1) at 6,
+//! before (6, 2). When a cycle across the junction closes depends on the
+//! residue below the part, so the order cannot be restored from the parts.
 use std::hint::black_box;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
