@@ -552,11 +552,11 @@ fn post_until_running(server: &Server, key: &str, asset: &str, csv: Vec<u8>) -> 
     }
 }
 
-/// kill -9 of the server while it simulates a run (6 s of the 60 s cmm-lift
+/// kill -9 of the server while it simulates a run (20 s of the 60 s cmm-lift
 /// duty cycle; status `running`,
 /// progress reported, its lease held by the dead process): a restarted server
 /// queues it again once the 1 s lease has expired and runs it to the end
-/// (when the 6 s take longer than 1 s to simulate, the lease holds only by
+/// (when the 20 s take longer than 1 s to simulate, the lease holds only by
 /// renewal);
 /// the run is done after two attempts and counted into the asset exactly
 /// once: one damage point per hot spot, the damage equal to one
@@ -579,8 +579,9 @@ fn killed_mid_run_completes_exactly_once_on(db: &str) {
     let key = create_key(db, "acme");
     let server = Server::start(db, &["--lease-s", "1"]);
     let asset = create_asset(&server, &key, "cmm-lift");
-    // long enough to be seen running: the first 6 s of the 60 s duty cycle
-    let csv = prefix_csv(&data("cmm-lift-duty-60s.csv"), 6.0);
+    // long enough to be seen running (6 s can finish between two polls):
+    // the first 20 s of the 60 s duty cycle
+    let csv = prefix_csv(&data("cmm-lift-duty-60s.csv"), 20.0);
     let run = post_until_running(&server, &key, &asset, csv.clone());
     server.kill9();
     let runtime = tokio::runtime::Runtime::new().unwrap();
