@@ -50,6 +50,8 @@ struct Factors {
     l_val: Vec<f64>,
     /// Row of the matrix (before pivoting) of every entry of `L`.
     l_source_row: Vec<usize>,
+    /// Row of the matrix (before pivoting) of every entry of `U`.
+    u_source_row: Vec<usize>,
     u: SymbolicSparseColMat<usize>,
     u_val: Vec<f64>,
     /// Pivot position -> row of the matrix.
@@ -154,10 +156,12 @@ impl SparseLu {
         let u = self.fresh.u_factor_unsorted();
         let l_rows = l.symbolic().row_idx().to_vec();
         let l_source_row = l_rows.iter().map(|&p| self.row_perm[p]).collect();
+        let u_source_row = u.symbolic().row_idx().iter().map(|&p| self.row_perm[p]).collect();
         Factors {
             l: SymbolicSparseColMat::new_unsorted_checked(n, n, l.symbolic().col_ptr().to_vec(), None, l_rows),
             l_val: l.val().to_vec(),
             l_source_row,
+            u_source_row,
             u: SymbolicSparseColMat::new_unsorted_checked(
                 n,
                 n,
@@ -179,8 +183,9 @@ impl SparseLu {
         };
         let x = &mut self.work;
         let col_perm = self.symbolic.col_perm().arrays().0;
-        let (l_ptr, l_rows) = (f.l.col_ptr(), &f.l_source_row);
-        let (u_ptr, u_rows) = (f.u.col_ptr(), f.u.row_idx());
+        let l_ptr = f.l.col_ptr();
+        let u_ptr = f.u.col_ptr();
+        let (l_rows, u_rows, u_pivots) = (&f.l_source_row, &f.u_source_row, f.u.row_idx());
         for (j, &source_col) in col_perm.iter().enumerate() {
             for (&i, &b) in matrix
                 .row_idx_of_col_raw(source_col)
@@ -191,31 +196,30 @@ impl SparseLu {
             }
             let (u_start, u_diag) = (u_ptr[j], u_ptr[j + 1] - 1);
             for p in u_start..u_diag {
-                let k = u_rows[p];
-                let xk = x[f.row_perm[k]];
+                let k = u_pivots[p];
+                let xk = x[u_rows[p]];
                 f.u_val[p] = xk;
-                for q in l_ptr[k] + 1..l_ptr[k + 1] {
-                    x[l_rows[q]] -= f.l_val[q] * xk;
+                let (start, end) = (l_ptr[k] + 1, l_ptr[k + 1]);
+                for (&i, &l) in l_rows[start..end].iter().zip(&f.l_val[start..end]) {
+                    x[i] -= l * xk;
                 }
             }
             let (l_diag, l_end) = (l_ptr[j], l_ptr[j + 1]);
             let pivot = x[l_rows[l_diag]];
             let size = pivot.abs();
-            let kept = size.is_finite()
-                && l_rows[l_diag + 1..l_end]
-                    .iter()
-                    .all(|&i| x[i].abs() * PIVOT_THRESHOLD <= size);
+            let others = &l_rows[l_diag + 1..l_end];
+            let kept = size.is_finite() && others.iter().all(|&i| x[i].abs() * PIVOT_THRESHOLD <= size);
             if !kept {
                 x.fill(0.0);
                 return false;
             }
             f.u_val[u_diag] = pivot;
             let inverse = pivot.recip();
-            for q in l_diag + 1..l_end {
-                f.l_val[q] = x[l_rows[q]] * inverse;
+            for (l, &i) in f.l_val[l_diag + 1..l_end].iter_mut().zip(others) {
+                *l = x[i] * inverse;
             }
-            for p in u_start..u_diag {
-                x[f.row_perm[u_rows[p]]] = 0.0;
+            for &i in &u_rows[u_start..u_diag] {
+                x[i] = 0.0;
             }
             for &i in &l_rows[l_diag..l_end] {
                 x[i] = 0.0;

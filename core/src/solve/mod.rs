@@ -5,7 +5,8 @@
 //! first-order scheme) with adaptive steps, the linearisation and the
 //! modal analysis of the whole coupled system.
 //! Every Newton iteration solves one sparse system `S dz = -R` with
-//! `S = K + c_v C + c_a M` (faer sparse LU, symbolic analysis once).
+//! `S = K + c_v C + c_a M` (sparse LU: symbolic analysis once, numeric
+//! refactorisation along kept pivots while they pass threshold pivoting).
 
 mod convergence;
 mod error;
