@@ -9,18 +9,36 @@
 //! factor is 20 s over the median. Baseline in the same run: one residual +
 //! iteration-matrix assembly. Prints the solver's work counters of both
 //! runs once. With LuGre friction on the slew pair (docs/forwarder-loader.md,
-//! "Slew friction") the scenario takes 2928 steps (60 rejected) and the
-//! recorded duty cycle 4433 steps (268 rejected, 13013 Newton iterations);
-//! with the memoryless tanh law on the slew the duty cycle took 110316 steps
-//! (21771 rejected, 335264 Newton iterations): a stick-slip chatter of the
-//! crank pins. Medians (bench profile, 2 shared cores at a load of about 6):
-//! scenario 1.96 s (10.2x real time; the tanh slew, measured in the same
-//! run, 1.97 s: ratio 1.00), recorded duty cycle 3.19 s (6.3x real time,
-//! 1.63 x the scenario), baseline assembly 214 us (scenario / baseline
-//! 9200). Micro-benches at the initial state (load about 4.4): assembly with
-//! matrix 170 us, residual only 46 us, sparse LU factorize 326 us, solve
-//! 9.6 us; per recorded duty cycle that is 2134 x (170 + 326) us = 1.06 s of
-//! matrix work and 16172 residual-only evaluations x 46 us = 0.74 s.
+//! "Slew friction") the scenario takes 2928 steps (60 rejected); with the
+//! memoryless tanh law on the slew the duty cycle took 110316 steps (21771
+//! rejected, 335264 Newton iterations): a stick-slip chatter of the crank
+//! pins.
+//!
+//! Sparse LU refactorised along kept pivots (`solve/linear.rs`; before:
+//! a fresh partial-pivoting LU for every factorisation). Medians of one run
+//! (bench profile, 2 shared cores, `uptime` load 1.5-2.6, the old and the
+//! new binary alternated, second of two rounds; the first gave the same
+//! ratios within 0.02):
+//!
+//! | | before | after | after / before |
+//! |---|---|---|---|
+//! | 20 s smoothstep scenario | 1.326 s (15.1x real time) | 1.107 s (18.1x) | 0.835 |
+//! | 20 s recorded duty cycle | 2.063 s (9.7x real time) | 1.722 s (11.6x) | 0.835 |
+//! | baseline: one assembly with matrix | 137.3 us | 138.1 us | 1.01 |
+//! | residual-only assembly | 43.3 us | 44.5 us | 1.03 |
+//! | sparse LU factorise (initial state) | 294.5 us | 84.5 us | 0.29 |
+//! | sparse LU solve | 8.3 us | 8.1-14.0 us (two runs) | |
+//!
+//! Recorded duty cycle / baseline assembly: 15000 before, 12500 after.
+//! Counters of the recorded duty cycle: before 4433 steps, 268 rejected,
+//! 13013 Newton iterations, 2134 factorisations, 18306 residual
+//! evaluations; after 4514 steps, 303 rejected, 13441 Newton iterations,
+//! 2166 factorisations (about one in ten fresh, the others along kept
+//! pivots, as estimated from a profile), 18853 residual evaluations (the kept pivots change the round-off,
+//! and with it the step sequence). The scenario's counters are unchanged.
+//! 1570 of the 4514 steps and 240 of the 303 rejections fall in 19-20 s
+//! (slew, lift and tilt stopping together; the worst unknowns are at the
+//! crank pins and the tilt and lift cylinder caps).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use hydrotwin_core::machine::builtin;
