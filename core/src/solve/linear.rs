@@ -87,7 +87,9 @@ impl std::fmt::Debug for SparseLu {
 }
 
 impl SparseLu {
-    /// The symbolic analysis of a pattern.
+    /// The symbolic analysis of a pattern: COLAMD column order for the
+    /// simplicial (left-looking) LU, whose factors can be refactorised; faer
+    /// would pick it by itself for every built-in machine.
     pub fn new(pattern: &SymbolicSparseColMat<usize>) -> Result<Self, LuFailure> {
         let params = LuSymbolicParams {
             supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SIMPLICIAL,
