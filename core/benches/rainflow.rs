@@ -43,6 +43,30 @@
 //! residue closes (4, 1) after it; the whole history closes (4, 1) at 6,
 //! before (6, 2). When a cycle across the junction closes depends on the
 //! residue below the part, so the order cannot be restored from the parts.
+//!
+//! Tried and not kept: the funnel step. Below the top the stack's ranges
+//! strictly decrease toward the top, and a closure removes two entries
+//! without touching those below, so the j-th closure test of a new reversal
+//! reads entries at places fixed before any closure; all three tests can be
+//! made from the top and the five entries below it, loaded once, the closure
+//! count is the leading run of trues, two candidate cycles are stored
+//! unconditionally, and only three closures or fewer than five entries below
+//! the top take the exact loop. Exact (same cycles, order and stack as single
+//! pushes in proptests over walks with plateaus and 120-entry funnels), but
+//! slower, in one run (load average 1.2 to 1.4): sum 11.15 ms; branch-free
+//! first closure 43.19 ms (3.87x); funnel 58.63 ms (5.26x); the steps of
+//! `feed_transactional` with each: 64.02 ms (156 M samples/s) and 79.05 ms
+//! (127 M samples/s). It does not mispredict less: on this signal 7.2 % of
+//! the reversals find fewer than five entries below the top and 1.1 % close
+//! three or more, at most 8.3 % on the exact loop against 8.7 % or more (two
+//! closures or more) in the first-closure step; and it does more per reversal
+//! (five entries loaded, six subtractions, 64 bytes of candidate cycles, the
+//! first test on the entry stored by the step before, forwarded on the depth
+//! chain). Variants, each in its own run: the range compares as integer
+//! compares of the bits become SSE2 32-bit-lane emulations (66.3 ms); the
+//! five entries below the top carried in registers with masked selects by the
+//! closure count spill (92.0 ms); only the entry below the top carried: 65.1
+//! ms.
 use std::hint::black_box;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
