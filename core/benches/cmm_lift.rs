@@ -14,10 +14,11 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use hydrotwin_core::machine::builtin;
-use hydrotwin_core::model::{Assembler, Coefficients};
-use hydrotwin_core::solve::SparseLu;
-use hydrotwin_core::twin::{Channel, DutyCycle, RunOptions, RunOutput, initial_state, run};
+use hydrotwin_core::twin::{Channel, DutyCycle, RunOptions, RunOutput, run};
 use std::hint::black_box;
+
+#[path = "shared/iteration_matrix.rs"]
+mod iteration_matrix;
 
 /// Repetitions of the 1.5 s telemetry profile in the long duty cycle.
 const REPEATS: usize = 40;
@@ -118,30 +119,7 @@ fn cmm_lift(c: &mut Criterion) {
         });
     }
     let m = builtin::find("cmm-lift").expect("built-in").build().expect("machine");
-    let s0 = initial_state(&m).expect("initial state").state;
-    let mut asm = Assembler::new(&m.model, true);
-    let n = m.model.len();
-    let coeffs = Coefficients::uniform(n, 1.0, 1e3, 1e5);
-    let (u, v, a) = (s0.u.clone(), vec![0.0; n], vec![0.0; n]);
-    g.bench_function("baseline_one_assembly", |b| {
-        b.iter(|| asm.assemble(black_box(&m.model), 0.1, &u, &v, &a, Some(&coeffs)))
-    });
-    g.bench_function("one_residual_assembly", |b| {
-        b.iter(|| asm.assemble(black_box(&m.model), 0.1, &u, &v, &a, None))
-    });
-    asm.assemble(&m.model, 0.1, &u, &v, &a, Some(&coeffs));
-    let mut sparse = SparseLu::new(asm.pattern().symbolic()).expect("analysis");
-    g.bench_function("lu_factorize_sparse", |b| {
-        b.iter(|| sparse.factorize(black_box(asm.matrix())).expect("factorisation"))
-    });
-    let rhs: Vec<f64> = asm.residual().to_vec();
-    let mut x = rhs.clone();
-    g.bench_function("lu_solve_sparse", |b| {
-        b.iter(|| {
-            x.copy_from_slice(&rhs);
-            sparse.solve_in_place(black_box(&mut x))
-        })
-    });
+    iteration_matrix::bench_assembly_and_lu(&mut g, &m);
     g.finish();
 
     let mut g = c.benchmark_group("cmm_lift_long");

@@ -42,10 +42,11 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use hydrotwin_core::machine::builtin;
-use hydrotwin_core::model::{Assembler, Coefficients};
-use hydrotwin_core::solve::SparseLu;
-use hydrotwin_core::twin::{Channel, DutyCycle, RunOptions, RunOutput, initial_state, run};
+use hydrotwin_core::twin::{Channel, DutyCycle, RunOptions, RunOutput, run};
 use std::hint::black_box;
+
+#[path = "shared/iteration_matrix.rs"]
+mod iteration_matrix;
 
 /// The joystick channels of `forwarder-loader-duty-1.csv` (epoch times,
 /// 100 Hz) as a duty cycle from t = 0; the sensor columns are left out.
@@ -117,30 +118,7 @@ fn forwarder_loader(c: &mut Criterion) {
         })
     });
     let m = machine.build().expect("machine");
-    let s0 = initial_state(&m).expect("initial state").state;
-    let mut asm = Assembler::new(&m.model, true);
-    let n = m.model.len();
-    let coeffs = Coefficients::uniform(n, 1.0, 1e3, 1e5);
-    let (u, v, a) = (s0.u.clone(), vec![0.0; n], vec![0.0; n]);
-    g.bench_function("baseline_one_assembly", |b| {
-        b.iter(|| asm.assemble(black_box(&m.model), 0.1, &u, &v, &a, Some(&coeffs)))
-    });
-    g.bench_function("one_residual_assembly", |b| {
-        b.iter(|| asm.assemble(black_box(&m.model), 0.1, &u, &v, &a, None))
-    });
-    asm.assemble(&m.model, 0.1, &u, &v, &a, Some(&coeffs));
-    let mut sparse = SparseLu::new(asm.pattern().symbolic()).expect("analysis");
-    g.bench_function("lu_factorize_sparse", |b| {
-        b.iter(|| sparse.factorize(black_box(asm.matrix())).expect("factorisation"))
-    });
-    let rhs: Vec<f64> = asm.residual().to_vec();
-    let mut x = rhs.clone();
-    g.bench_function("lu_solve_sparse", |b| {
-        b.iter(|| {
-            x.copy_from_slice(&rhs);
-            sparse.solve_in_place(black_box(&mut x))
-        })
-    });
+    iteration_matrix::bench_assembly_and_lu(&mut g, &m);
     g.finish();
 }
 
