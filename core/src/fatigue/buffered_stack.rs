@@ -9,7 +9,7 @@
 //! stack's), and whatever is left before the run after that starts.
 
 use super::cycle::{Cycle, CycleSink, Reversal};
-use super::rainflow::push_reversal;
+use super::rainflow::push_until_two_deep;
 
 /// Reversals per run.
 const RUN: usize = 256;
@@ -187,13 +187,9 @@ pub fn push_reversals_branch_free<S: CycleSink + ?Sized>(
     sink: &mut S,
     buffer: &mut CycleBuffer,
 ) {
-    let mut rest = reversals;
-    while stack.len() < 2 {
-        let Some((&r, tail)) = rest.split_first() else {
-            return;
-        };
-        push_reversal(stack, r, sink);
-        rest = tail;
+    let rest = push_until_two_deep(stack, reversals, sink);
+    if rest.is_empty() {
+        return;
     }
     let Some(top) = stack.pop() else { return };
     let depth = stack.len();
@@ -318,7 +314,7 @@ fn push_on_slice<S: CycleSink + ?Sized>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fatigue::rainflow::{alternating_walk, reversals_of};
+    use crate::fatigue::rainflow::{alternating_walk, push_reversal, reversals_of};
 
     /// The ASTM E1049-85 three-point count pushed one reversal at a time
     /// (`push_reversal`, checked against Table 4 in `rainflow`): cycles in

@@ -33,6 +33,24 @@ pub fn push_reversal<S: CycleSink + ?Sized>(stack: &mut Vec<Reversal>, reversal:
     stack.push(reversal);
 }
 
+/// Pushes reversals one at a time until the stack holds two (the block
+/// loops keep a top and read the entry below it) and returns the rest.
+pub(crate) fn push_until_two_deep<'r, S: CycleSink + ?Sized>(
+    stack: &mut Vec<Reversal>,
+    reversals: &'r [Reversal],
+    sink: &mut S,
+) -> &'r [Reversal] {
+    let mut rest = reversals;
+    while stack.len() < 2 {
+        let Some((&r, tail)) = rest.split_first() else {
+            break;
+        };
+        push_reversal(stack, r, sink);
+        rest = tail;
+    }
+    rest
+}
+
 /// Pushes a run of reversals in order (ASTM steps 2-5 for each), with the
 /// same cycles and order as [`push_reversal`] one at a time. The stack is
 /// grown once per run to the most it can reach and then used as a slice with
@@ -41,13 +59,9 @@ pub fn push_reversal<S: CycleSink + ?Sized>(stack: &mut Vec<Reversal>, reversal:
 /// one store.
 #[inline]
 pub fn push_reversals<S: CycleSink + ?Sized>(stack: &mut Vec<Reversal>, reversals: &[Reversal], sink: &mut S) {
-    let mut rest = reversals;
-    while stack.len() < 2 {
-        let Some((&r, tail)) = rest.split_first() else {
-            return;
-        };
-        push_reversal(stack, r, sink);
-        rest = tail;
+    let rest = push_until_two_deep(stack, reversals, sink);
+    if rest.is_empty() {
+        return;
     }
     // `m[..n]` holds everything below the top `b`; `y` = |b - m[n - 1]|.
     let Some(mut b) = stack.pop() else { return };
