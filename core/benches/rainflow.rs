@@ -214,16 +214,11 @@ fn bench(c: &mut Criterion) {
         let reversals = extract_reversals(&signal, 0.0);
         b.iter(|| {
             let mut stack = Vec::new();
-            let mut count = 0.0;
-            let mut largest = 0.0f64;
-            let mut sink = |c: &Cycle| {
-                count += c.count;
-                largest = largest.max(c.range);
-            };
+            let mut sink = Summary::default();
             for block in black_box(&reversals).chunks(1024) {
                 push_reversals(&mut stack, block, &mut sink);
             }
-            black_box((count, largest, stack.len()))
+            black_box((sink.count, sink.largest, stack.len()))
         })
     });
     // The measured alternative: branch-free first closure, cycles buffered
@@ -242,16 +237,11 @@ fn bench(c: &mut Criterion) {
         );
         b.iter(|| {
             let mut stack = Vec::new();
-            let mut count = 0.0;
-            let mut largest = 0.0f64;
-            let mut sink = |c: &Cycle| {
-                count += c.count;
-                largest = largest.max(c.range);
-            };
+            let mut sink = Summary::default();
             for block in black_box(&reversals).chunks(1024) {
                 push_reversals_branch_free(&mut stack, block, &mut sink, &mut buffer);
             }
-            black_box((count, largest, stack.len()))
+            black_box((sink.count, sink.largest, stack.len()))
         })
     });
     group.finish();

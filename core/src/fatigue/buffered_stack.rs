@@ -4,9 +4,9 @@
 //! stack depth and the range Y advance by mask blends; only a second closure
 //! (about 9 % of reversals), and a stack of fewer than three entries below
 //! the top, take an ordinary loop. The reversals go in runs of [`RUN`]; the
-//! cycles buffered in one run go to the sink, in counting order, one per
-//! reversal while the next run is pushed (so the sink's work overlaps the
-//! stack's), and whatever is left before the run after that starts.
+//! cycles buffered in one run go to the sink, in counting order, after it:
+//! the full cycles between two half cycles in one tight loop each, so the
+//! delivery does not look up, per cycle, whether it is a half cycle.
 
 use super::cycle::{Cycle, CycleSink, Reversal};
 use super::rainflow::push_until_two_deep;
@@ -36,48 +36,31 @@ struct Top {
     halves: usize,
 }
 
-/// The cycles of one run: the two reversals of each cycle, and the positions
-/// of the half cycles among them (ending with `u32::MAX`).
+/// The cycles of one run before they go to the sink: the two reversals of
+/// each cycle, and the positions of the half cycles among them.
 #[derive(Debug, Clone, Default)]
-struct RunCycles {
+pub struct CycleBuffer {
     pairs: Vec<[Reversal; 2]>,
     halves: Vec<u32>,
 }
 
-/// Two cycle buffers: the run being pushed fills one while the other, from
-/// the run before, is delivered.
-#[derive(Debug, Clone, Default)]
-pub struct CycleBuffer {
-    sides: [RunCycles; 2],
-}
-
-/// Cycles of the previous run still to deliver.
-struct Backlog<'a> {
-    pairs: &'a [[Reversal; 2]],
-    halves: &'a [u32],
-    next: usize,
-    next_half: usize,
-}
-
-impl Backlog<'_> {
-    /// Delivers the next cycle, if any is left.
-    #[inline(always)]
-    fn deliver_one<S: CycleSink + ?Sized>(&mut self, sink: &mut S) {
-        if let Some(p) = self.pairs.get(self.next) {
-            // The `u32::MAX` end mark keeps `next_half` in bounds.
-            let half = self.halves.get(self.next_half) == Some(&(self.next as u32));
-            sink.cycle(&Cycle::between(p[0], p[1], if half { 0.5 } else { 1.0 }));
-            self.next_half += usize::from(half);
-            self.next += 1;
+/// Hands the cycles of one run to the sink in counting order: `halves`
+/// holds the buffer positions of its half cycles, in increasing order; every
+/// other buffered cycle is a full one.
+#[inline(always)]
+fn deliver<S: CycleSink + ?Sized>(pairs: &[[Reversal; 2]], halves: &[u32], sink: &mut S) {
+    let mut from = 0;
+    for &h in halves {
+        let h = h as usize;
+        for p in &pairs[from..h] {
+            sink.cycle(&Cycle::between(p[0], p[1], 1.0));
         }
+        let p = &pairs[h];
+        sink.cycle(&Cycle::between(p[0], p[1], 0.5));
+        from = h + 1;
     }
-
-    /// Delivers every cycle left.
-    #[inline(always)]
-    fn deliver_rest<S: CycleSink + ?Sized>(&mut self, sink: &mut S) {
-        while self.next < self.pairs.len() {
-            self.deliver_one(sink);
-        }
+    for p in &pairs[from..] {
+        sink.cycle(&Cycle::between(p[0], p[1], 1.0));
     }
 }
 
@@ -108,17 +91,9 @@ fn close_all(stack: &mut [Reversal], at: &mut Top, pairs: &mut [[Reversal; 2]], 
     at.y = range_bits(top.value, stack[n - 1].value);
 }
 
-/// One run of reversals: the first closure check of each is branch-free, and
-/// each reversal delivers one cycle of the previous run.
+/// One run of reversals: the first closure check of each is branch-free.
 #[inline(always)]
-fn push_run<S: CycleSink + ?Sized>(
-    stack: &mut [Reversal],
-    run: &[Reversal],
-    at: &mut Top,
-    cycles_out: &mut RunCycles,
-    backlog: &mut Backlog<'_>,
-    sink: &mut S,
-) {
+fn push_run(stack: &mut [Reversal], run: &[Reversal], at: &mut Top, cycles_out: &mut CycleBuffer) {
     let pairs = &mut cycles_out.pairs[..];
     let halves = &mut cycles_out.halves[..];
     let Top {
@@ -133,7 +108,6 @@ fn push_run<S: CycleSink + ?Sized>(
         let mut slow = false;
         while let Some(&r) = run.get(i) {
             i += 1;
-            backlog.deliver_one(sink);
             if depth < 3 {
                 stack[depth] = top;
                 depth += 1;
@@ -272,41 +246,17 @@ fn push_on_slice<S: CycleSink + ?Sized>(
         cycles: 0,
         halves: 0,
     };
-    // Cycles and half cycles of the previous run (on the other side).
-    let mut previous = (0, 0);
-    for (k, run) in rest.chunks(RUN).enumerate() {
-        let [a, b] = &mut buffer.sides;
-        let (current, other) = if k % 2 == 0 { (a, &*b) } else { (b, &*a) };
-        // A run closes at most one range per entry it can reach; one more
-        // entry for the end mark of the half cycles.
-        let room = at.depth + run.len() + 2;
-        if current.pairs.len() < room {
-            current.pairs.resize(room, [Reversal::default(); 2]);
-            current.halves.resize(room, 0);
+    for run in rest.chunks(RUN) {
+        // A run closes at most one range per entry it can reach.
+        let room = at.depth + run.len() + 1;
+        if buffer.pairs.len() < room {
+            buffer.pairs.resize(room, [Reversal::default(); 2]);
+            buffer.halves.resize(room, 0);
         }
-        let mut backlog = Backlog {
-            pairs: &other.pairs[..previous.0],
-            halves: other.halves.get(..previous.1 + 1).unwrap_or(&[]),
-            next: 0,
-            next_half: 0,
-        };
         at.cycles = 0;
         at.halves = 0;
-        push_run(slice, run, &mut at, current, &mut backlog, sink);
-        backlog.deliver_rest(sink);
-        current.halves[at.halves] = u32::MAX;
-        previous = (at.cycles, at.halves);
-    }
-    let runs = rest.len().div_ceil(RUN);
-    if runs > 0 {
-        let last = &buffer.sides[(runs - 1) % 2];
-        let mut backlog = Backlog {
-            pairs: &last.pairs[..previous.0],
-            halves: last.halves.get(..previous.1 + 1).unwrap_or(&[]),
-            next: 0,
-            next_half: 0,
-        };
-        backlog.deliver_rest(sink);
+        push_run(slice, run, &mut at, buffer);
+        deliver(&buffer.pairs[..at.cycles], &buffer.halves[..at.halves], sink);
     }
     (at.depth, at.top)
 }
