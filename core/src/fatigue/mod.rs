@@ -24,6 +24,7 @@ pub mod miner;
 pub mod rainflow;
 pub mod reversals;
 pub mod sn_curve;
+pub mod word_steps;
 
 pub use accumulator::{DamageReport, FatigueAccumulator, FatigueState};
 pub use bins::Bins;
@@ -41,3 +42,4 @@ pub use miner::{DamageSum, Miner};
 pub use rainflow::{count_residue, count_reversals, push_reversal};
 pub use reversals::{ReversalDetector, extract_reversals};
 pub use sn_curve::{SnCurve, SnSegment, UserCurve};
+pub use word_steps::WordKernel;

@@ -27,9 +27,7 @@ use serde::{Deserialize, Serialize};
 
 use super::cycle::Reversal;
 use super::finite::{all_finite, first_non_finite};
-
-/// Samples per bit-mask word of the ungated extraction.
-const WORD: usize = 64;
+use super::word_steps::{PortableSteps, StepKernel, WORD, WordKernel};
 
 /// Where the detector stands between two samples. Serializable: saving it
 /// and resuming later continues the history exactly.
@@ -65,6 +63,13 @@ impl ReversalDetector {
     /// least `samples.len() + 1` entries.
     #[inline]
     pub fn extract(&mut self, samples: &[f64], out: &mut [Reversal]) -> usize {
+        self.extract_with(WordKernel::detect(), samples, out)
+    }
+
+    /// [`Self::extract`] with the word masks built by `kernel` (the same
+    /// reversals and state with every kernel).
+    #[inline]
+    pub fn extract_with(&mut self, kernel: WordKernel, samples: &[f64], out: &mut [Reversal]) -> usize {
         let mut n = 0;
         let mut rest = samples;
         if self.direction == 0 {
@@ -74,10 +79,15 @@ impl ReversalDetector {
                 return n;
             }
         }
-        let m = if self.hysteresis == 0.0 {
-            self.extract_ungated(rest, &mut out[n..n + rest.len() + 1])
+        let out = &mut out[n..n + rest.len() + 1];
+        let m = if self.hysteresis != 0.0 {
+            self.extract_gated(rest, out)
         } else {
-            self.extract_gated(rest, &mut out[n..n + rest.len() + 1])
+            match kernel {
+                WordKernel::Portable => self.extract_ungated(PortableSteps, rest, out),
+                #[cfg(target_arch = "x86_64")]
+                WordKernel::Avx2(steps) => steps.0.vectorize(|| self.extract_ungated(steps, rest, out)),
+            }
         };
         n + m
     }
@@ -89,19 +99,53 @@ impl ReversalDetector {
     /// come from memory once and in step with the counting.
     #[inline]
     pub fn extract_checked(&mut self, samples: &[f64], out: &mut [Reversal]) -> Result<usize, usize> {
+        self.extract_checked_with(WordKernel::detect(), samples, out)
+    }
+
+    /// [`Self::extract_checked`] with the word masks built by `kernel` (the
+    /// same reversals, state and error index with every kernel).
+    #[inline]
+    pub fn extract_checked_with(
+        &mut self,
+        kernel: WordKernel,
+        samples: &[f64],
+        out: &mut [Reversal],
+    ) -> Result<usize, usize> {
         if self.hysteresis != 0.0 || self.direction == 0 {
             return match first_non_finite(samples) {
                 Some(k) => Err(k),
-                None => Ok(self.extract(samples, out)),
+                None => Ok(self.extract_with(kernel, samples, out)),
             };
         }
+        match kernel {
+            WordKernel::Portable => self.extract_ungated_checked(PortableSteps, samples, out),
+            #[cfg(target_arch = "x86_64")]
+            WordKernel::Avx2(steps) => steps.0.vectorize(|| self.extract_ungated_checked(steps, samples, out)),
+        }
+    }
+
+    /// Gate 0, samples checked word by word: a word flagged irregular is
+    /// either not finite (the error) or has a plateau (the per-sample loop).
+    #[inline(always)]
+    fn extract_ungated_checked<K: StepKernel>(
+        &mut self,
+        kernel: K,
+        samples: &[f64],
+        out: &mut [Reversal],
+    ) -> Result<usize, usize> {
         let (words, tail) = samples.as_chunks::<WORD>();
         let mut m = 0;
         for (w, word) in words.iter().enumerate() {
-            if !all_finite(word) {
-                return Err(w * WORD + first_non_finite(word).unwrap_or(0));
-            }
-            m += self.extract_word(word, &mut out[m..m + WORD + 1]);
+            let masks = kernel.masks::<true>(word, self.pending_value());
+            let out = &mut out[m..m + WORD + 1];
+            m += if masks.irregular {
+                if !all_finite(word) {
+                    return Err(w * WORD + first_non_finite(word).unwrap_or(0));
+                }
+                self.extract_samples(word, out)
+            } else {
+                self.extract_word(word, masks.rising, out)
+            };
         }
         if let Some(k) = first_non_finite(tail) {
             return Err(words.len() * WORD + k);
@@ -109,34 +153,35 @@ impl ReversalDetector {
         Ok(m + self.extract_samples(tail, &mut out[m..m + tail.len() + 1]))
     }
 
-    /// Gate 0: whole words through the bit masks, the remainder per sample.
+    /// Gate 0: whole words through the bit masks (a word with a plateau per
+    /// sample), the remainder per sample.
     #[inline(always)]
-    fn extract_ungated(&mut self, rest: &[f64], out: &mut [Reversal]) -> usize {
+    fn extract_ungated<K: StepKernel>(&mut self, kernel: K, rest: &[f64], out: &mut [Reversal]) -> usize {
         let mut m = 0;
         let (words, tail) = rest.as_chunks::<WORD>();
         for word in words {
-            m += self.extract_word(word, &mut out[m..m + WORD + 1]);
+            let masks = kernel.masks::<false>(word, self.pending_value());
+            let out = &mut out[m..m + WORD + 1];
+            m += if masks.irregular {
+                self.extract_samples(word, out)
+            } else {
+                self.extract_word(word, masks.rising, out)
+            };
         }
         m + self.extract_samples(tail, &mut out[m..m + tail.len() + 1])
     }
 
-    /// One word of [`WORD`] samples (gate 0) from its masks of rising and of
-    /// repeated samples; a word holding a plateau goes to [`Self::extract_samples`].
-    /// `out` holds `WORD + 1` entries.
+    /// The value the next sample is compared with.
     #[inline(always)]
-    fn extract_word(&mut self, word: &[f64; WORD], out: &mut [Reversal]) -> usize {
+    fn pending_value(&self) -> f64 {
+        self.pending.unwrap_or_default().value
+    }
+
+    /// One word of [`WORD`] samples without a plateau (gate 0) from its mask
+    /// of rising steps. `out` holds `WORD + 1` entries.
+    #[inline(always)]
+    fn extract_word(&mut self, word: &[f64; WORD], rising_steps: u64, out: &mut [Reversal]) -> usize {
         let pending = self.pending.unwrap_or_default();
-        // Bit j compares sample j with its predecessor (written with indices
-        // so that the compares vectorise).
-        let mut rising_steps = u64::from(word[0] > pending.value);
-        let mut repeats = u64::from(word[0] == pending.value);
-        for j in 1..WORD {
-            rising_steps |= u64::from(word[j] > word[j - 1]) << j;
-            repeats |= u64::from(word[j] == word[j - 1]) << j;
-        }
-        if repeats != 0 {
-            return self.extract_samples(word, out);
-        }
         // Every step rises or falls: the sample before a step that turns the
         // direction is a reversal; bit 0 confirms the pending extreme.
         let turns = rising_steps ^ ((rising_steps << 1) | u64::from(self.direction > 0));
@@ -278,6 +323,7 @@ pub fn extract_reversals(samples: &[f64], hysteresis: f64) -> Vec<Reversal> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
 
     fn pairs(r: &[Reversal]) -> Vec<(f64, u64)> {
         r.iter().map(|r| (r.value, r.index)).collect()
@@ -311,5 +357,92 @@ mod tests {
             vec![(0.0, 0), (10.2, 4), (0.0, 5)]
         );
         assert_eq!(pairs(&extract_reversals(&samples, 0.0)).len(), 5);
+    }
+
+    /// One history fed in chunks through two kernels: every call's result
+    /// (reversals written, or the error index) and the detector after it.
+    fn run_kernel(kernel: WordKernel, samples: &[f64], sizes: &[usize], checked: bool) -> Vec<String> {
+        let mut detector = ReversalDetector::new(0.0);
+        let mut out = vec![Reversal::default(); samples.len() + 1];
+        let mut log = Vec::new();
+        let mut rest = samples;
+        for &size in sizes.iter().cycle() {
+            if rest.is_empty() {
+                break;
+            }
+            let (chunk, next) = rest.split_at(size.min(rest.len()));
+            let result = if checked {
+                detector.extract_checked_with(kernel, chunk, &mut out)
+            } else {
+                Ok(detector.extract_with(kernel, chunk, &mut out))
+            };
+            let written = result.map(|n| pairs(&out[..n]));
+            log.push(format!("{written:?} {detector:?}"));
+            if written.is_err() {
+                break;
+            }
+            rest = next;
+        }
+        log
+    }
+
+    /// Random-walk words (integer steps, so turns fall on every bit) with
+    /// plateaus of random length and, if `bad` holds some, non-finite values
+    /// at random places.
+    fn words_with_plateaus_and(bad: Vec<f64>) -> impl Strategy<Value = Vec<f64>> {
+        let steps = prop::collection::vec((-3i32..=3, 0u8..120), 1..700);
+        let holes = prop::collection::vec((any::<prop::sample::Index>(), prop::sample::select(bad)), 0..3);
+        (steps, holes).prop_map(|(steps, holes)| {
+            let mut level = 0i32;
+            let mut samples: Vec<f64> = steps
+                .into_iter()
+                .flat_map(|(step, hold)| {
+                    level += if step == 0 { 1 } else { step };
+                    let repeat = if hold == 0 { 2 + usize::from(hold % 3) } else { 1 };
+                    std::iter::repeat_n(f64::from(level), repeat)
+                })
+                .collect();
+            for (at, value) in holes {
+                let k = at.index(samples.len());
+                samples[k] = value;
+            }
+            samples
+        })
+    }
+
+    /// The run-time detection picks the AVX2 kernel on a CPU that has it.
+    #[test]
+    fn detection_picks_avx2_where_available() {
+        #[cfg(target_arch = "x86_64")]
+        assert_eq!(
+            matches!(WordKernel::detect(), WordKernel::Avx2(_)),
+            std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        );
+        #[cfg(not(target_arch = "x86_64"))]
+        assert!(matches!(WordKernel::detect(), WordKernel::Portable));
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(300))]
+
+        /// The detected kernel (AVX2 here) and the portable one: the same
+        /// reversals, the same detector state after every chunk and the same
+        /// first non-finite index, over words with and without plateaus,
+        /// checked and unchecked.
+        #[test]
+        fn detected_kernel_equals_portable_kernel(
+            samples in words_with_plateaus_and(vec![f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -0.0, 0.0]),
+            sizes in prop::collection::vec(1usize..300, 1..5),
+        ) {
+            let detected = WordKernel::detect();
+            let checked = run_kernel(detected, &samples, &sizes, true);
+            prop_assert_eq!(&checked, &run_kernel(WordKernel::Portable, &samples, &sizes, true));
+            let first_bad = samples.iter().position(|x| !x.is_finite());
+            prop_assert_eq!(checked.last().is_some_and(|l| l.starts_with("Err")), first_bad.is_some());
+            if first_bad.is_none() {
+                prop_assert_eq!(run_kernel(detected, &samples, &sizes, false), checked.clone());
+                prop_assert_eq!(run_kernel(WordKernel::Portable, &samples, &sizes, false), checked);
+            }
+        }
     }
 }
