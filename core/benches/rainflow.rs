@@ -74,7 +74,7 @@ use hydrotwin_core::fatigue::buffered_stack::{CycleBuffer, push_reversals_branch
 use hydrotwin_core::fatigue::counter::first_non_finite;
 use hydrotwin_core::fatigue::rainflow::push_reversals;
 use hydrotwin_core::fatigue::{
-    Cycle, CycleSink, RainflowCounter, Reversal, ReversalDetector, RollbackSink, extract_reversals,
+    Cycle, CycleSink, RainflowCounter, Reversal, ReversalDetector, RollbackSink, WordKernel, extract_reversals,
 };
 
 const SAMPLES: usize = 10_000_000;
@@ -204,6 +204,32 @@ fn bench(c: &mut Criterion) {
             let mut n = 0;
             for block in black_box(&signal).chunks(4096) {
                 n += d.extract_checked(block, &mut buf).expect("finite signal");
+            }
+            black_box(n)
+        })
+    });
+    // ... and both with the portable word kernel in place of the detected
+    // (AVX2) one, to compare the kernels in the same run, ...
+    group.bench_function("reversal_extraction_only_portable", |b| {
+        let mut buf = vec![Reversal::default(); 4097];
+        b.iter(|| {
+            let mut d = ReversalDetector::new(0.0);
+            let mut n = 0;
+            for block in black_box(&signal).chunks(4096) {
+                n += d.extract_with(WordKernel::Portable, block, &mut buf);
+            }
+            black_box(n)
+        })
+    });
+    group.bench_function("reversal_extraction_checked_portable", |b| {
+        let mut buf = vec![Reversal::default(); 4097];
+        b.iter(|| {
+            let mut d = ReversalDetector::new(0.0);
+            let mut n = 0;
+            for block in black_box(&signal).chunks(4096) {
+                n += d
+                    .extract_checked_with(WordKernel::Portable, block, &mut buf)
+                    .expect("finite signal");
             }
             black_box(n)
         })

@@ -23,6 +23,7 @@
 //! candidate is written to the output buffer whose cursor advances only when
 //! a reversal is confirmed.
 
+use pulp::NullaryFnOnce;
 use serde::{Deserialize, Serialize};
 
 use super::cycle::Reversal;
@@ -86,7 +87,12 @@ impl ReversalDetector {
             match kernel {
                 WordKernel::Portable => self.extract_ungated(PortableSteps, rest, out),
                 #[cfg(target_arch = "x86_64")]
-                WordKernel::Avx2(steps) => steps.0.vectorize(|| self.extract_ungated(steps, rest, out)),
+                WordKernel::Avx2(steps) => steps.0.vectorize(UngatedWords {
+                    detector: self,
+                    kernel: steps,
+                    samples: rest,
+                    out,
+                }),
             }
         };
         n + m
@@ -120,7 +126,12 @@ impl ReversalDetector {
         match kernel {
             WordKernel::Portable => self.extract_ungated_checked(PortableSteps, samples, out),
             #[cfg(target_arch = "x86_64")]
-            WordKernel::Avx2(steps) => steps.0.vectorize(|| self.extract_ungated_checked(steps, samples, out)),
+            WordKernel::Avx2(steps) => steps.0.vectorize(CheckedWords {
+                detector: self,
+                kernel: steps,
+                samples,
+                out,
+            }),
         }
     }
 
@@ -310,6 +321,44 @@ impl ReversalDetector {
     }
 }
 
+/// The gate-0 word loop of one [`ReversalDetector::extract_with`] call as an
+/// operation that [`pulp`] inlines whole into a function compiled with the
+/// kernel's target features (a closure need not be inlined, and intrinsics
+/// left outside such a function become calls).
+struct UngatedWords<'a, K> {
+    detector: &'a mut ReversalDetector,
+    kernel: K,
+    samples: &'a [f64],
+    out: &'a mut [Reversal],
+}
+
+impl<K: StepKernel> NullaryFnOnce for UngatedWords<'_, K> {
+    type Output = usize;
+
+    #[inline(always)]
+    fn call(self) -> usize {
+        self.detector.extract_ungated(self.kernel, self.samples, self.out)
+    }
+}
+
+/// [`UngatedWords`] for [`ReversalDetector::extract_checked_with`].
+struct CheckedWords<'a, K> {
+    detector: &'a mut ReversalDetector,
+    kernel: K,
+    samples: &'a [f64],
+    out: &'a mut [Reversal],
+}
+
+impl<K: StepKernel> NullaryFnOnce for CheckedWords<'_, K> {
+    type Output = Result<usize, usize>;
+
+    #[inline(always)]
+    fn call(self) -> Result<usize, usize> {
+        self.detector
+            .extract_ungated_checked(self.kernel, self.samples, self.out)
+    }
+}
+
 /// All reversals of a complete history (the last extreme included), in order.
 pub fn extract_reversals(samples: &[f64], hysteresis: f64) -> Vec<Reversal> {
     let mut detector = ReversalDetector::new(hysteresis);
@@ -387,11 +436,11 @@ mod tests {
     }
 
     /// Random-walk words (integer steps, so turns fall on every bit) with
-    /// plateaus of random length and, if `bad` holds some, non-finite values
-    /// at random places.
-    fn words_with_plateaus_and(bad: Vec<f64>) -> impl Strategy<Value = Vec<f64>> {
+    /// plateaus of random length and up to two of the `specials` at random
+    /// places.
+    fn words_with_plateaus_and(specials: Vec<f64>) -> impl Strategy<Value = Vec<f64>> {
         let steps = prop::collection::vec((-3i32..=3, 0u8..120), 1..700);
-        let holes = prop::collection::vec((any::<prop::sample::Index>(), prop::sample::select(bad)), 0..3);
+        let holes = prop::collection::vec((any::<prop::sample::Index>(), prop::sample::select(specials)), 0..3);
         (steps, holes).prop_map(|(steps, holes)| {
             let mut level = 0i32;
             let mut samples: Vec<f64> = steps
@@ -428,10 +477,11 @@ mod tests {
         /// The detected kernel (AVX2 here) and the portable one: the same
         /// reversals, the same detector state after every chunk and the same
         /// first non-finite index, over words with and without plateaus,
-        /// checked and unchecked.
+        /// with NaN, infinities, signed zeros and steps that overflow (MAX to
+        /// -MAX), checked and unchecked.
         #[test]
         fn detected_kernel_equals_portable_kernel(
-            samples in words_with_plateaus_and(vec![f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -0.0, 0.0]),
+            samples in words_with_plateaus_and(vec![f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -0.0, 0.0, f64::MAX, -f64::MAX]),
             sizes in prop::collection::vec(1usize..300, 1..5),
         ) {
             let detected = WordKernel::detect();

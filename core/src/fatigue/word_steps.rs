@@ -5,13 +5,18 @@
 //! with a repeated sample (a plateau), or, when the word is checked, one with
 //! a non-finite sample.
 //!
-//! Two kernels build the same masks. The portable one compares sample by
-//! sample and shifts each result into place. The AVX2 one (x86-64, detected at
-//! run time, through `pulp`'s safe intrinsics) compares four samples against
-//! their four predecessors at once and collects the four sign bits of the
-//! result with one `movemask`; repeats and non-finite samples are folded into
-//! one vector (`x == previous` compares OR-ed with `x - x`, which is +0 for a
-//! finite `x` and NaN otherwise) that is tested once per word.
+//! Two kernels. The portable one compares sample by sample and shifts each
+//! result into place. The AVX2 one (x86-64, detected at run time, through
+//! `pulp`'s safe intrinsics) subtracts from four samples their four
+//! predecessors at once: between finite samples the rounded difference has
+//! the sign of the step and is zero only for a repeat (gradual underflow), so
+//! one `movemask` of the differences gives four bits of the falling mask, and
+//! `d == d + d` (unordered counts as equal) flags a zero, infinite or NaN
+//! difference: a repeat, a non-finite sample (always, checked or not) or a
+//! step that overflows. The flags are OR-ed into one vector tested once per
+//! word. A flagged word takes the exact per-sample loop, so the extra flags
+//! cost time on such words, never exactness. It also prefetches the cache
+//! lines a few words ahead, which keeps the loads from stalling on memory.
 
 use super::finite::all_finite;
 
@@ -24,7 +29,9 @@ pub struct StepMasks {
     /// Bit `j`: sample `j` is greater than sample `j - 1`.
     pub rising: u64,
     /// The word holds a repeated sample or (checked words only) a non-finite
-    /// one; `rising` is then not to be used.
+    /// one, and then `rising` is not to be used. A kernel may flag more
+    /// words (see the module doc): they take the per-sample loop, exact for
+    /// every word.
     pub irregular: bool,
 }
 
@@ -83,11 +90,14 @@ impl WordKernel {
 
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use core::arch::x86_64::{__m256d, __m256i, _CMP_EQ_OQ, _CMP_GT_OQ};
+    use core::arch::x86_64::{__m256d, _CMP_EQ_UQ};
 
     use pulp::x86::V3;
 
     use super::{StepKernel, StepMasks, WORD};
+
+    /// Samples between a word and the cache lines fetched while it is read.
+    const PREFETCH_AHEAD: usize = 256;
 
     /// The AVX2 kernel; holding one proves the CPU has AVX2.
     #[derive(Debug, Clone, Copy)]
@@ -106,19 +116,27 @@ mod avx2 {
         #[inline(always)]
         fn masks<const CHECKED: bool>(self, word: &[f64; WORD], previous: f64) -> StepMasks {
             let (avx, avx2) = (self.0.avx, self.0.avx2);
+            for line in 0..WORD / 8 {
+                let ahead = word.as_ptr().wrapping_add(PREFETCH_AHEAD + 8 * line);
+                self.0
+                    .sse
+                    ._mm_prefetch::<{ core::arch::x86_64::_MM_HINT_T0 }>(ahead.cast());
+            }
             // current[g] = samples 4g..4g+4, shifted[g] = samples 4g+3..4g+7
             // (the predecessors of current[g + 1]).
             let (current, _) = word.as_chunks::<4>();
             let (shifted, _) = word[3..].as_chunks::<4>();
-            let mut rising = 0u64;
+            let mut falling = 0u64;
             let mut odd = avx._mm256_setzero_pd();
             let mut step = |g: usize, x: __m256d, before: __m256d| {
-                let up = avx._mm256_cmp_pd::<_CMP_GT_OQ>(x, before);
-                rising |= u64::from(avx._mm256_movemask_pd(up) as u32) << (4 * g);
-                odd = avx._mm256_or_pd(odd, avx._mm256_cmp_pd::<_CMP_EQ_OQ>(x, before));
-                if CHECKED {
-                    odd = avx._mm256_or_pd(odd, avx._mm256_sub_pd(x, x));
-                }
+                // Between finite samples the rounded difference has the sign
+                // of the step and is zero only for a repeat (gradual
+                // underflow). It is infinite or NaN when x is not finite (the
+                // predecessor is) or when the step overflows; d == d + d
+                // (unordered counts) flags zero, infinite and NaN at once.
+                let d = avx._mm256_sub_pd(x, before);
+                falling |= u64::from(avx._mm256_movemask_pd(d) as u32) << (4 * g);
+                odd = avx._mm256_or_pd(odd, avx._mm256_cmp_pd::<_CMP_EQ_UQ>(d, avx._mm256_add_pd(d, d)));
             };
             // Predecessors of samples 0..4: (previous, w0, w1, w2).
             let first: __m256d = pulp::cast(current[0]);
@@ -131,10 +149,13 @@ mod avx2 {
             for (g, (x, before)) in current[1..].iter().zip(shifted).enumerate() {
                 step(g + 1, pulp::cast(*x), pulp::cast(*before));
             }
-            let odd: __m256i = pulp::cast(odd);
             StepMasks {
-                rising,
-                irregular: avx._mm256_testz_si256(odd, odd) == 0,
+                // Opaque to the optimiser, so the sign masks are taken while
+                // the differences are in registers, not moved past the
+                // caller's branch on `irregular` with the 16 differences
+                // spilled to the stack until then.
+                rising: !std::hint::black_box(falling),
+                irregular: avx._mm256_movemask_pd(odd) != 0,
             }
         }
     }
@@ -177,36 +198,50 @@ mod tests {
         }
     }
 
-    /// The AVX2 masks are the portable masks bit for bit, checked and
-    /// unchecked, on words with repeats, signed zeros, NaN and infinities
-    /// anywhere (rare, so that most words are regular), and any value before
-    /// the word.
+    /// The AVX2 kernel flags exactly the words with a step difference that
+    /// is zero (a repeat) or not finite (a non-finite sample, or a step that
+    /// overflows: MAX to -MAX), so every word the portable kernel flags; on
+    /// the words it does not flag its `rising` is the portable one bit for
+    /// bit. Words with rare repeats, signed zeros, +-MAX, NaN and infinities
+    /// (most words regular), checked and unchecked.
     #[cfg(target_arch = "x86_64")]
     #[test]
-    fn avx2_masks_equal_portable_masks() {
+    fn avx2_masks_agree_with_portable_masks() {
         use proptest::prelude::*;
         let Some(avx2) = Avx2Steps::detect() else {
             return;
         };
         // A walk of non-zero steps; rarely a repeat or a special value.
-        let specials = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -0.0, f64::MAX];
+        let specials = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -0.0, f64::MAX, -f64::MAX];
         let word = prop::collection::vec((1i32..=3, any::<bool>(), 0usize..300), WORD).prop_map(move |steps| {
             let mut word = [0.0; WORD];
             let mut level = 0i32;
             for (j, (size, up, kind)) in steps.into_iter().enumerate() {
                 level += if up { size } else { -size };
                 word[j] = match kind {
-                    0..5 => specials[kind],
-                    5 => word[j.saturating_sub(1)],
+                    0..6 => specials[kind],
+                    6 => word[j.saturating_sub(1)],
                     _ => f64::from(level),
                 };
             }
             word
         });
-        proptest!(ProptestConfig::with_cases(2000), |(word in word, previous in -4.0f64..4.0)| {
-            let previous = previous.round();
-            prop_assert_eq!(avx2.masks::<true>(&word, previous), PortableSteps.masks::<true>(&word, previous));
-            prop_assert_eq!(avx2.masks::<false>(&word, previous), PortableSteps.masks::<false>(&word, previous));
+        proptest!(ProptestConfig::with_cases(3000), |(word in word, previous in -4i32..4)| {
+            let previous = f64::from(previous);
+            let odd_step = (0..WORD).any(|j| {
+                let d = word[j] - if j == 0 { previous } else { word[j - 1] };
+                d == 0.0 || !d.is_finite()
+            });
+            for (avx, portable) in [
+                (avx2.masks::<true>(&word, previous), PortableSteps.masks::<true>(&word, previous)),
+                (avx2.masks::<false>(&word, previous), PortableSteps.masks::<false>(&word, previous)),
+            ] {
+                prop_assert_eq!(avx.irregular, odd_step);
+                prop_assert!(avx.irregular || !portable.irregular);
+                if !avx.irregular {
+                    prop_assert_eq!(avx.rising, portable.rising);
+                }
+            }
         });
     }
 }
