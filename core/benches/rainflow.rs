@@ -3,46 +3,63 @@
 //! array, in the same run.
 //!
 //! Figures (criterion medians, all from one run, one thread; AMD EPYC (Zen 1)
-//! 2-core VM shared with other builds, load average 2.9):
+//! 2-core VM shared with other builds, load average 1.6 to 1.9):
 //!
 //! | bench                                      | median   | / sum | M samples/s |
 //! |--------------------------------------------|----------|-------|-------------|
-//! | sum_baseline                               | 11.42 ms | 1.0   | 875         |
-//! | count_transactional (one pass)             | 61.51 ms | 5.4   | 163         |
-//! | count_from_raw_samples (`feed`, two passes)| 73.91 ms | 6.5   | 135         |
-//! | count_with_slice_stack                     | 75.51 ms | 6.6   | 132         |
-//! | finite_check_only                          | 8.05 ms  | 0.70  | 1242        |
-//! | reversal_extraction_only                   | 19.46 ms | 1.70  | 514         |
-//! | reversal_extraction_checked                | 22.62 ms | 1.98  | 442         |
-//! | stack_reduction_only (slice stack)         | 49.50 ms | 4.3   | 5.0 M reversals |
-//! | stack_reduction_branch_free_first_closure  | 45.31 ms | 3.97  | 5.0 M reversals |
+//! | sum_baseline                               | 11.88 ms | 1.0   | 842         |
+//! | count_transactional (one pass)             | 52.54 ms | 4.42  | 190         |
+//! | count_from_raw_samples (`feed`, two passes)| 61.98 ms | 5.22  | 161         |
+//! | count_with_slice_stack                     | 68.52 ms | 5.77  | 146         |
+//! | finite_check_only                          | 8.86 ms  | 0.75  | 1129        |
+//! | reversal_extraction_only                   | 11.96 ms | 1.01  | 836         |
+//! | reversal_extraction_checked                | 12.02 ms | 1.01  | 832         |
+//! | reversal_extraction_only_portable          | 18.55 ms | 1.56  | 539         |
+//! | reversal_extraction_checked_portable       | 21.82 ms | 1.84  | 458         |
+//! | stack_reduction_only (slice stack)         | 47.38 ms | 3.99  | 5.0 M reversals |
+//! | stack_reduction_branch_free_first_closure  | 43.85 ms | 3.69  | 5.0 M reversals |
 //!
 //! The target (>= 200 M samples/s and <= 4x the sum) is not met. `feed`
 //! promises that an error sends nothing to the sink, so it checks the whole
 //! chunk for non-finite samples first, a separate memory-bound pass over the
-//! 80 MB (0.7x the sum). `feed_transactional` keeps the same promise for
+//! 80 MB (0.75x the sum). `feed_transactional` keeps the same promise for
 //! sinks that can roll back (sums, lists): each 64-sample word is checked as
 //! the extraction reads it and a late error rolls the sink back, so the
-//! samples come from memory once and in step with the counting: 17 % less
+//! samples come from memory once and in step with the counting: 15 % less
 //! time than `feed`. What limits it now is the stack: the branch-free stack
-//! alone, over reversals extracted beforehand, costs 3.97x the sum, the whole
-//! 4x budget. Its "does X >= Y close a cycle?" is a coin toss per reversal
-//! (60 % none, 40 % at least one), so the slice stack pays about one
+//! alone, over reversals extracted beforehand, costs 3.7x the sum, nearly the
+//! whole 4x budget. Its "does X >= Y close a cycle?" is a coin toss per
+//! reversal (60 % none, 40 % at least one), so the slice stack pays about one
 //! misprediction every two reversals, and the branch-free first closure
 //! spends about 70 instructions per reversal (loads of the three entries
 //! below the top, the pushed top and the candidate cycle stored, one cycle
 //! of the previous run delivered to the sink) on one dependency chain
-//! through the stack depth. The extraction adds 1.7x (2.0x with the word
-//! check): the bit masks are built by compares and variable shifts (no
-//! movmsk without `unsafe` on the SSE2 baseline), then one loop step per
-//! reversal whose exit mispredicts once per word. Splitting a block into
-//! parts counted on independent stacks (to overlap their chains) and then
+//! through the stack depth. Splitting a block into parts counted on
+//! independent stacks (to overlap their chains) and then
 //! reducing the residues does give the right cycles in random trials, but not
 //! in counting order: with residue (0, 4) before it, the part (1, 6, 2, 7)
 //! counted alone closes (6, 2) at 7 and leaves (1, 7), whose merge with the
 //! residue closes (4, 1) after it; the whole history closes (4, 1) at 6,
 //! before (6, 2). When a cycle across the junction closes depends on the
 //! residue below the part, so the order cannot be restored from the parts.
+//!
+//! The extraction costs about the sum, the word check as good as free (1.01x
+//! either way; the portable kernel, in the same run, 1.56x and 1.84x). Where
+//! the CPU has AVX2 (detected at run time; `pulp`'s safe intrinsics; the
+//! whole word loop compiled with AVX2), each group of four samples is one
+//! subtraction of the four predecessors: one `movemask` of the differences
+//! gives four bits of the falling mask, and `d == d + d` (unordered counts)
+//! flags a repeat, a non-finite sample or an overflowing step, OR-ed into
+//! one vector tested once per word, so checking adds no instruction. The
+//! cache lines 256 samples ahead are prefetched: without that the same loop
+//! took 14.7 ms (one earlier run, load 3.0). With the set-bit walk replaced
+//! by a popcount it takes 7.4 ms (one run), the memory-bound floor of
+//! `finite_check_only`; the rest is the walk that writes the reversals, about
+//! 5 M, each two 8-byte stores (value, index) on a core that retires one
+//! store per cycle, plus one mispredicted loop exit per word. Run as a
+//! closure handed to `pulp`, the word loop was not inlined into the AVX2
+//! function and every intrinsic became a call (64.8 ms); it is now a `pulp`
+//! operation whose `call` is `#[inline(always)]`.
 //!
 //! Tried and not kept: the funnel step. Below the top the stack's ranges
 //! strictly decrease toward the top, and a closure removes two entries

@@ -11,8 +11,10 @@
 //! between consecutive reversals, and hence every rainflow range, then
 //! exceeds `h`; `h = 0` is plain reversal detection.
 //!
-//! Without a gate the samples are read in words of 64: one pass builds a bit
-//! mask of the rising steps and one of the repeated samples. In a word without
+//! Without a gate the samples are read in words of 64: a kernel
+//! ([`super::word_steps`]: AVX2 where the CPU has it, else portable; chosen
+//! once per call) builds the bit mask of the rising steps and flags a word
+//! with a repeated (or, when checked, non-finite) sample. In a word without
 //! a plateau a step that turns the direction confirms the sample before it,
 //! so the reversals are the set bits of `rising ^ (rising << 1 | rising
 //! before the word)`, emitted by walking the set bits (one loop exit per word
