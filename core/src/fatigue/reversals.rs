@@ -25,6 +25,7 @@
 //! candidate is written to the output buffer whose cursor advances only when
 //! a reversal is confirmed.
 
+#[cfg(target_arch = "x86_64")]
 use pulp::NullaryFnOnce;
 use serde::{Deserialize, Serialize};
 
@@ -327,6 +328,7 @@ impl ReversalDetector {
 /// operation that [`pulp`] inlines whole into a function compiled with the
 /// kernel's target features (a closure need not be inlined, and intrinsics
 /// left outside such a function become calls).
+#[cfg(target_arch = "x86_64")]
 struct UngatedWords<'a, K> {
     detector: &'a mut ReversalDetector,
     kernel: K,
@@ -334,6 +336,7 @@ struct UngatedWords<'a, K> {
     out: &'a mut [Reversal],
 }
 
+#[cfg(target_arch = "x86_64")]
 impl<K: StepKernel> NullaryFnOnce for UngatedWords<'_, K> {
     type Output = usize;
 
@@ -344,6 +347,7 @@ impl<K: StepKernel> NullaryFnOnce for UngatedWords<'_, K> {
 }
 
 /// [`UngatedWords`] for [`ReversalDetector::extract_checked_with`].
+#[cfg(target_arch = "x86_64")]
 struct CheckedWords<'a, K> {
     detector: &'a mut ReversalDetector,
     kernel: K,
@@ -351,6 +355,7 @@ struct CheckedWords<'a, K> {
     out: &'a mut [Reversal],
 }
 
+#[cfg(target_arch = "x86_64")]
 impl<K: StepKernel> NullaryFnOnce for CheckedWords<'_, K> {
     type Output = Result<usize, usize>;
 
