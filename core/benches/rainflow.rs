@@ -19,6 +19,10 @@
 //! | stack_reduction_only (slice stack)         | 47.38 ms | 3.99  | 5.0 M reversals |
 //! | stack_reduction_branch_free_first_closure  | 43.85 ms | 3.69  | 5.0 M reversals |
 //!
+//! A second run (load average 2.8 to 3.6): sum 11.52 ms, extraction 11.86 ms
+//! (1.03x), checked 11.96 ms (1.04x), portable 18.72 ms and 21.59 ms,
+//! count_transactional 53.91 ms (4.68x, 185 M samples/s).
+//!
 //! The target (>= 200 M samples/s and <= 4x the sum) is not met. `feed`
 //! promises that an error sends nothing to the sink, so it checks the whole
 //! chunk for non-finite samples first, a separate memory-bound pass over the
@@ -52,7 +56,8 @@
 //! flags a repeat, a non-finite sample or an overflowing step, OR-ed into
 //! one vector tested once per word, so checking adds no instruction. The
 //! cache lines 256 samples ahead are prefetched: without that the same loop
-//! took 14.7 ms (one earlier run, load 3.0). With the set-bit walk replaced
+//! took 14.7 ms (one earlier run, load 3.0); 128 and 512 to 1024 samples
+//! ahead measured 2 % slower. With the set-bit walk replaced
 //! by a popcount it takes 7.4 ms (one run), the memory-bound floor of
 //! `finite_check_only`; the rest is the walk that writes the reversals, about
 //! 5 M, each two 8-byte stores (value, index) on a core that retires one
