@@ -11,8 +11,10 @@
 //! between consecutive reversals, and hence every rainflow range, then
 //! exceeds `h`; `h = 0` is plain reversal detection.
 //!
-//! Without a gate the samples are read in words of 64: one pass builds a bit
-//! mask of the rising steps and one of the repeated samples. In a word without
+//! Without a gate the samples are read in words of 64: a kernel
+//! ([`super::word_steps`]: AVX2 where the CPU has it, else portable; chosen
+//! once per call) builds the bit mask of the rising steps and flags a word
+//! with a repeated (or, when checked, non-finite) sample. In a word without
 //! a plateau a step that turns the direction confirms the sample before it,
 //! so the reversals are the set bits of `rising ^ (rising << 1 | rising
 //! before the word)`, emitted by walking the set bits (one loop exit per word
@@ -23,6 +25,7 @@
 //! candidate is written to the output buffer whose cursor advances only when
 //! a reversal is confirmed.
 
+#[cfg(target_arch = "x86_64")]
 use pulp::NullaryFnOnce;
 use serde::{Deserialize, Serialize};
 
@@ -325,6 +328,7 @@ impl ReversalDetector {
 /// operation that [`pulp`] inlines whole into a function compiled with the
 /// kernel's target features (a closure need not be inlined, and intrinsics
 /// left outside such a function become calls).
+#[cfg(target_arch = "x86_64")]
 struct UngatedWords<'a, K> {
     detector: &'a mut ReversalDetector,
     kernel: K,
@@ -332,6 +336,7 @@ struct UngatedWords<'a, K> {
     out: &'a mut [Reversal],
 }
 
+#[cfg(target_arch = "x86_64")]
 impl<K: StepKernel> NullaryFnOnce for UngatedWords<'_, K> {
     type Output = usize;
 
@@ -342,6 +347,7 @@ impl<K: StepKernel> NullaryFnOnce for UngatedWords<'_, K> {
 }
 
 /// [`UngatedWords`] for [`ReversalDetector::extract_checked_with`].
+#[cfg(target_arch = "x86_64")]
 struct CheckedWords<'a, K> {
     detector: &'a mut ReversalDetector,
     kernel: K,
@@ -349,6 +355,7 @@ struct CheckedWords<'a, K> {
     out: &'a mut [Reversal],
 }
 
+#[cfg(target_arch = "x86_64")]
 impl<K: StepKernel> NullaryFnOnce for CheckedWords<'_, K> {
     type Output = Result<usize, usize>;
 
