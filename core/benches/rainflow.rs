@@ -3,49 +3,79 @@
 //! array, in the same run.
 //!
 //! Figures (criterion medians, all from one run, one thread; AMD EPYC (Zen 1)
-//! 2-core VM shared with other builds, load average 1.6 to 1.9):
+//! 2-core VM shared with other builds, load average 0.9 to 1.0):
 //!
 //! | bench                                      | median   | / sum | M samples/s |
 //! |--------------------------------------------|----------|-------|-------------|
-//! | sum_baseline                               | 11.88 ms | 1.0   | 842         |
-//! | count_transactional (one pass)             | 52.54 ms | 4.42  | 190         |
-//! | count_from_raw_samples (`feed`, two passes)| 61.98 ms | 5.22  | 161         |
-//! | count_with_slice_stack                     | 68.52 ms | 5.77  | 146         |
-//! | finite_check_only                          | 8.86 ms  | 0.75  | 1129        |
-//! | reversal_extraction_only                   | 11.96 ms | 1.01  | 836         |
-//! | reversal_extraction_checked                | 12.02 ms | 1.01  | 832         |
-//! | reversal_extraction_only_portable          | 18.55 ms | 1.56  | 539         |
-//! | reversal_extraction_checked_portable       | 21.82 ms | 1.84  | 458         |
-//! | stack_reduction_only (slice stack)         | 47.38 ms | 3.99  | 5.0 M reversals |
-//! | stack_reduction_branch_free_first_closure  | 43.85 ms | 3.69  | 5.0 M reversals |
+//! | sum_baseline                               | 11.17 ms | 1.0   | 895         |
+//! | count_transactional (one pass)             | 48.94 ms | 4.38  | 204         |
+//! | count_from_raw_samples (`feed`, two passes)| 63.66 ms | 5.70  | 157         |
+//! | count_with_slice_stack                     | 67.86 ms | 6.07  | 147         |
+//! | finite_check_only                          | 8.91 ms  | 0.80  | 1122        |
+//! | reversal_extraction_only                   | 11.76 ms | 1.05  | 850         |
+//! | reversal_extraction_checked                | 11.81 ms | 1.06  | 847         |
+//! | reversal_extraction_only_portable          | 18.29 ms | 1.64  | 547         |
+//! | reversal_extraction_checked_portable       | 21.78 ms | 1.95  | 459         |
+//! | stack_reduction_only (slice stack)         | 47.07 ms | 4.21  | 5.0 M reversals |
+//! | stack_reduction_branch_free_first_closure  | 40.31 ms | 3.61  | 5.0 M reversals |
 //!
-//! A second run (load average 2.8 to 3.6): sum 11.52 ms, extraction 11.86 ms
-//! (1.03x), checked 11.96 ms (1.04x), portable 18.72 ms and 21.59 ms,
-//! count_transactional 53.91 ms (4.68x, 185 M samples/s).
+//! Earlier runs of the extraction alone (load 1.6 to 3.6): sum 11.88 / 11.52
+//! ms, extraction 11.96 / 11.86 ms (1.01x / 1.03x), checked 12.02 / 11.96 ms.
+//! The two `feed` benches hand their cycles to a closure over two locals,
+//! which costs more per cycle than the `Summary` struct of the others.
 //!
-//! The target (>= 200 M samples/s and <= 4x the sum) is not met. `feed`
-//! promises that an error sends nothing to the sink, so it checks the whole
-//! chunk for non-finite samples first, a separate memory-bound pass over the
-//! 80 MB (0.75x the sum). `feed_transactional` keeps the same promise for
-//! sinks that can roll back (sums, lists): each 64-sample word is checked as
-//! the extraction reads it and a late error rolls the sink back, so the
-//! samples come from memory once and in step with the counting: 15 % less
-//! time than `feed`. What limits it now is the stack: the branch-free stack
-//! alone, over reversals extracted beforehand, costs 3.7x the sum, nearly the
-//! whole 4x budget. Its "does X >= Y close a cycle?" is a coin toss per
-//! reversal (60 % none, 40 % at least one), so the slice stack pays about one
+//! The 200 M samples/s target is met; the 4x the sum is not (4.38x).
+//! `feed` promises that an error sends nothing to the sink, so it checks the
+//! whole chunk for non-finite samples first, a separate memory-bound pass
+//! over the 80 MB (0.8x the sum). `feed_transactional` keeps the same promise
+//! for sinks that can roll back (sums, lists): each 64-sample word is checked
+//! as the extraction reads it and a late error rolls the sink back, so the
+//! samples come from memory once and in step with the counting. What limits
+//! it now is the stack: the branch-free stack alone, over reversals extracted
+//! beforehand, costs 3.6x the sum, nearly the whole 4x budget, and the
+//! extraction adds about one sum. Counted with valgrind's cachegrind on 2 M
+//! samples of the same walk, the one-pass count executes about 47
+//! instructions per sample: 8.5 in the extraction and 76 per reversal (38
+//! per sample) in the stack and the delivery to the sink, of which about 10
+//! are slice bounds checks; at the measured 204 M samples/s that is about
+//! 3.5 instructions per clock on this 4-wide core, so the count is bound by
+//! the number of instructions, not by a dependency chain: two independent
+//! stacks interleaved in one loop (a probe, not a count) ran only 6 % faster
+//! than one. Its "does X >= Y close a cycle?" is a coin toss per reversal (60
+//! % none, 31 % one, 7.6 % two, 1 % three), so the slice stack pays about one
 //! misprediction every two reversals, and the branch-free first closure
-//! spends about 70 instructions per reversal (loads of the three entries
-//! below the top, the pushed top and the candidate cycle stored, one cycle
-//! of the previous run delivered to the sink) on one dependency chain
-//! through the stack depth. Splitting a block into parts counted on
-//! independent stacks (to overlap their chains) and then
-//! reducing the residues does give the right cycles in random trials, but not
-//! in counting order: with residue (0, 4) before it, the part (1, 6, 2, 7)
-//! counted alone closes (6, 2) at 7 and leaves (1, 7), whose merge with the
-//! residue closes (4, 1) after it; the whole history closes (4, 1) at 6,
-//! before (6, 2). When a cycle across the junction closes depends on the
-//! residue below the part, so the order cannot be restored from the parts.
+//! spends about 55 instructions per reversal (loads of the three entries
+//! below the top, the pushed top and the candidate cycle stored, depth and
+//! cursor by masks). The cycles of each run of 256 reversals go to the sink
+//! after the run, the full cycles between two half cycles in one tight loop
+//! (about 16 instructions a cycle with this sink); delivering one cycle of
+//! the previous run per reversal, interleaved with the pushes, which asked
+//! per cycle whether it was a half cycle, took 7 % longer in the whole count
+//! (61.0 / 63.1 ms against 57.8 / 57.4 ms with the portable extraction, runs
+//! alternated). Splitting a block into parts counted on independent stacks
+//! and then reducing the residues does give the right cycles in random
+//! trials, but not in counting order: with residue (0, 4) before it, the
+//! part (1, 6, 2, 7) counted alone closes (6, 2) at 7 and leaves (1, 7),
+//! whose merge with the residue closes (4, 1) after it; the whole history
+//! closes (4, 1) at 6, before (6, 2).
+//!
+//! Also measured and not kept (same cycles, order and stack, each against
+//! the kept step in the same run, some in a standalone harness over the same
+//! 5 M reversals): skipping the reversals that cannot close
+//! anything. A reversal whose range X_k to the one before is below X_(k-1)
+//! closes nothing (if the one before closed nothing, Y = X_(k-1); if it
+//! closed cycles, its Y ends on an entry beyond the one it was pushed on, so
+//! Y >= X_(k-1)), which leaves half the reversals as plain pushes found from
+//! a precomputed bit mask. Both a stack of links through the reversal buffer
+//! and an array stack with the pushes between two such events copied in
+//! bulk came out slower (54 to 66 ms for the stack alone against 41 ms in the
+//! harness): the work per event doubled and the mask pass alone cost 0.9x
+//! the sum. Also
+//! slower: a fixed-size cycle buffer written through a mask (3 instructions
+//! fewer per reversal, 2 % more time), stacks of positions into the reversal
+//! buffer, fixed power-of-two stack arrays, `[f64; 2]` and `[u64; 2]` stack
+//! entries (to move a reversal in one 16-byte store), the slow path out of
+//! line (8 % slower), other run (128, 1024) and block (4096, 8192) sizes.
 //!
 //! The extraction costs about the sum, the word check as good as free (1.01x
 //! either way; the portable kernel, in the same run, 1.56x and 1.84x). Where
