@@ -40,8 +40,8 @@
 //! are slice bounds checks; at the measured 204 M samples/s that is about
 //! 3.5 instructions per clock on this 4-wide core, so the count is bound by
 //! the number of instructions, not by a dependency chain: two independent
-//! stacks interleaved in one loop (a probe, not a count) ran only 6 % faster
-//! than one. Its "does X >= Y close a cycle?" is a coin toss per reversal (60
+//! stacks interleaved in one loop (a probe in a standalone harness, best of
+//! 15 runs, not a count) ran only 6 % faster than one. Its "does X >= Y close a cycle?" is a coin toss per reversal (60
 //! % none, 31 % one, 7.6 % two, 1 % three), so the slice stack pays about one
 //! misprediction every two reversals, and the branch-free first closure
 //! spends about 55 instructions per reversal (loads of the three entries
@@ -61,7 +61,7 @@
 //!
 //! Also measured and not kept (same cycles, order and stack, each against
 //! the kept step in the same run, some in a standalone harness over the same
-//! 5 M reversals): skipping the reversals that cannot close
+//! 5 M reversals, best of 25 runs there): skipping the reversals that cannot close
 //! anything. A reversal whose range X_k to the one before is below X_(k-1)
 //! closes nothing (if the one before closed nothing, Y = X_(k-1); if it
 //! closed cycles, its Y ends on an entry beyond the one it was pushed on, so
@@ -235,57 +235,31 @@ fn bench(c: &mut Criterion) {
     group.bench_function("finite_check_only", |b| {
         b.iter(|| black_box(first_non_finite(black_box(&signal))))
     });
-    // ... the reversal extraction, ...
-    group.bench_function("reversal_extraction_only", |b| {
-        let mut buf = vec![Reversal::default(); 4097];
-        b.iter(|| {
-            let mut d = ReversalDetector::new(0.0);
-            let mut n = 0;
-            for block in black_box(&signal).chunks(4096) {
-                n += d.extract(block, &mut buf);
-            }
-            black_box(n)
-        })
-    });
-    // ... the same extraction checking each word as it reads it (what
-    // `feed_transactional` runs), ...
-    group.bench_function("reversal_extraction_checked", |b| {
-        let mut buf = vec![Reversal::default(); 4097];
-        b.iter(|| {
-            let mut d = ReversalDetector::new(0.0);
-            let mut n = 0;
-            for block in black_box(&signal).chunks(4096) {
-                n += d.extract_checked(block, &mut buf).expect("finite signal");
-            }
-            black_box(n)
-        })
-    });
-    // ... and both with the portable word kernel in place of the detected
-    // (AVX2) one, to compare the kernels in the same run, ...
-    group.bench_function("reversal_extraction_only_portable", |b| {
-        let mut buf = vec![Reversal::default(); 4097];
-        b.iter(|| {
-            let mut d = ReversalDetector::new(0.0);
-            let mut n = 0;
-            for block in black_box(&signal).chunks(4096) {
-                n += d.extract_with(WordKernel::Portable, block, &mut buf);
-            }
-            black_box(n)
-        })
-    });
-    group.bench_function("reversal_extraction_checked_portable", |b| {
-        let mut buf = vec![Reversal::default(); 4097];
-        b.iter(|| {
-            let mut d = ReversalDetector::new(0.0);
-            let mut n = 0;
-            for block in black_box(&signal).chunks(4096) {
-                n += d
-                    .extract_checked_with(WordKernel::Portable, block, &mut buf)
-                    .expect("finite signal");
-            }
-            black_box(n)
-        })
-    });
+    // ... the reversal extraction, alone and checking each word as it reads
+    // it (what `feed_transactional` runs), with the detected (AVX2) word
+    // kernel and with the portable one, to compare the kernels in the same run.
+    for (name, kernel, checked) in [
+        ("reversal_extraction_only", WordKernel::detect(), false),
+        ("reversal_extraction_checked", WordKernel::detect(), true),
+        ("reversal_extraction_only_portable", WordKernel::Portable, false),
+        ("reversal_extraction_checked_portable", WordKernel::Portable, true),
+    ] {
+        group.bench_function(name, |b| {
+            let mut buf = vec![Reversal::default(); 4097];
+            b.iter(|| {
+                let mut d = ReversalDetector::new(0.0);
+                let mut n = 0;
+                for block in black_box(&signal).chunks(4096) {
+                    n += if checked {
+                        d.extract_checked_with(kernel, block, &mut buf).expect("finite signal")
+                    } else {
+                        d.extract_with(kernel, block, &mut buf)
+                    };
+                }
+                black_box(n)
+            })
+        });
+    }
     // The stack reduction part alone, over the reversals extracted beforehand
     // and pushed in blocks as the counter does.
     group.bench_function("stack_reduction_only", |b| {
