@@ -1,12 +1,15 @@
-//! The ASTM E1049-85 block stack push with a branch-free first closure, used
-//! by the streaming counter. The candidate cycle (the top two reversals) is
+//! The ASTM E1049-85 stack push with a branch-free first closure, used by
+//! the streaming counter. The candidate cycle (the top two reversals) is
 //! written to a cycle buffer unconditionally, and the buffer cursor, the
 //! stack depth and the range Y advance by mask blends; only a second closure
 //! (about 9 % of reversals), and a stack of fewer than three entries below
-//! the top, take an ordinary loop. The reversals go in runs of [`RUN`]; the
+//! the top, take an ordinary loop. Reversals go in runs ([`OpenRun`]); the
 //! cycles buffered in one run go to the sink, in counting order, after it:
 //! the full cycles between two half cycles in one tight loop each, so the
-//! delivery does not look up, per cycle, whether it is a half cycle.
+//! delivery does not look up, per cycle, whether it is a half cycle. The
+//! ungated count pushes each reversal as the extraction's bit walk finds it
+//! ([`super::word_count`]); [`push_reversals_branch_free`] pushes a buffer
+//! of reversals extracted beforehand (the gated count, the first block).
 
 use super::cycle::{Cycle, CycleSink, Reversal};
 use super::rainflow::push_until_two_deep;
@@ -71,7 +74,8 @@ fn close_all(stack: &mut [Reversal], at: &mut Top, pairs: &mut [[Reversal; 2]], 
     let top = at.top;
     let mut n = at.depth;
     while n >= 2 {
-        let (p, q) = (stack[n - 2], stack[n - 1]);
+        let below = &stack[..n];
+        let (p, q) = (below[n - 2], below[n - 1]);
         if range_bits(top.value, q.value) < range_bits(q.value, p.value) {
             break;
         }
@@ -91,66 +95,89 @@ fn close_all(stack: &mut [Reversal], at: &mut Top, pairs: &mut [[Reversal; 2]], 
     at.y = range_bits(top.value, stack[n - 1].value);
 }
 
-/// One run of reversals: the first closure check of each is branch-free.
-#[inline(always)]
-fn push_run(stack: &mut [Reversal], run: &[Reversal], at: &mut Top, cycles_out: &mut CycleBuffer) {
-    let pairs = &mut cycles_out.pairs[..];
-    let halves = &mut cycles_out.halves[..];
-    let Top {
-        mut depth,
-        mut top,
-        mut y,
-        mut cycles,
-        ..
-    } = *at;
-    let mut i = 0;
-    while i < run.len() {
-        let mut slow = false;
-        while let Some(&r) = run.get(i) {
-            i += 1;
-            if depth < 3 {
-                stack[depth] = top;
-                depth += 1;
-                top = r;
-                slow = true;
-                break;
-            }
-            let x = range_bits(r.value, top.value);
-            // All ones when X < Y (nothing closes), zero when X >= Y.
-            let keep = (x.wrapping_sub(y) as i64 >> 63) as u64;
-            let window = &mut stack[depth - 3..][..4];
-            let (d, c, a) = (window[0], window[1], window[2]);
-            window[3] = top;
-            pairs[cycles] = [a, top];
-            cycles += (!keep & 1) as usize;
-            let rc = range_bits(r.value, c.value);
-            let dc = range_bits(c.value, d.value);
-            y = (x & keep) | (rc & !keep);
-            depth = depth.wrapping_sub(1).wrapping_add((keep & 2) as usize);
-            top = r;
-            // After a closure, does r close the range c-d below it too?
-            if y >= dc | keep {
-                slow = true;
-                break;
-            }
+/// A run of reversals being pushed: the stack slice, the run's cycle
+/// buffers, and the depth, top, range Y and buffer cursors in locals.
+pub(crate) struct OpenRun<'a> {
+    stack: &'a mut [Reversal],
+    pairs: &'a mut [[Reversal; 2]],
+    halves: &'a mut [u32],
+    at: Top,
+    /// The entry count to write back to, for a run opened on a [`WorkStack`].
+    len: Option<&'a mut usize>,
+}
+
+impl OpenRun<'_> {
+    /// Pushes one reversal (ASTM steps 2-5): the first closure check is
+    /// branch-free; a second closure, and a stack of fewer than three entries
+    /// below the top, take [`close_all`]. The caller keeps room for one more
+    /// entry and one more cycle per push.
+    #[inline(always)]
+    pub(crate) fn push(&mut self, r: Reversal) {
+        let Top {
+            depth, top, y, cycles, ..
+        } = self.at;
+        if depth < 3 {
+            self.stack[depth] = top;
+            self.at.depth = depth + 1;
+            self.at.top = r;
+            close_all(self.stack, &mut self.at, self.pairs, self.halves);
+            return;
         }
-        if slow {
-            at.depth = depth;
-            at.top = top;
-            at.cycles = cycles;
-            close_all(stack, at, pairs, halves);
-            depth = at.depth;
-            y = at.y;
-            cycles = at.cycles;
+        let x = range_bits(r.value, top.value);
+        // All ones when X < Y (nothing closes), zero when X >= Y.
+        let keep = (x.wrapping_sub(y) as i64 >> 63) as u64;
+        // One bounds check: the slice up to the top's slot, then its last four.
+        let below = &mut self.stack[..=depth];
+        let window = &mut below[depth - 3..];
+        let (d, c, a) = (window[0], window[1], window[2]);
+        window[3] = top;
+        self.pairs[cycles] = [a, top];
+        let rc = range_bits(r.value, c.value);
+        let dc = range_bits(c.value, d.value);
+        let y = (x & keep) | (rc & !keep);
+        self.at.cycles = cycles + (!keep & 1) as usize;
+        self.at.y = y;
+        self.at.depth = depth.wrapping_sub(1).wrapping_add((keep & 2) as usize);
+        self.at.top = r;
+        // After a closure, does r close the range c-d below it too?
+        if y >= dc | keep {
+            close_all(self.stack, &mut self.at, self.pairs, self.halves);
         }
     }
-    *at = Top {
-        depth,
-        top,
-        y,
-        cycles,
-        halves: at.halves,
+
+    /// Ends a run opened by [`WorkStack::open_run`]: the top goes back on the
+    /// stack and the run's cycles to the sink, in counting order.
+    #[inline(always)]
+    pub(crate) fn finish<S: CycleSink + ?Sized>(self, sink: &mut S) {
+        let Top {
+            depth,
+            top,
+            cycles,
+            halves,
+            ..
+        } = self.at;
+        self.stack[depth] = top;
+        if let Some(len) = self.len {
+            *len = depth + 1;
+        }
+        deliver(&self.pairs[..cycles], &self.halves[..halves], sink);
+    }
+}
+
+/// One run of reversals, each pushed by [`OpenRun::push`].
+#[inline(always)]
+fn push_run(stack: &mut [Reversal], run: &[Reversal], at: &mut Top, cycles_out: &mut CycleBuffer) {
+    let mut open = OpenRun {
+        stack,
+        pairs: &mut cycles_out.pairs[..],
+        halves: &mut cycles_out.halves[..],
+        at: *at,
+        len: None,
     };
+    for &r in run {
+        open.push(r);
+    }
+    *at = open.at;
 }
 
 /// Same contract as [`super::rainflow::push_reversals`]: the cycles, order
@@ -197,6 +224,45 @@ impl WorkStack {
     pub fn store(&self, stack: &mut Vec<Reversal>) {
         stack.clear();
         stack.extend_from_slice(&self.slots[..self.len]);
+    }
+
+    /// Entries on the stack.
+    pub(crate) fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Opens a run of at most `most` pushes onto this stack (at least two
+    /// entries deep): room is made for them and for the cycles they can
+    /// close, and the top and range Y go into locals. [`OpenRun::finish`]
+    /// writes the stack back and hands the run's cycles to the sink.
+    #[inline(always)]
+    pub(crate) fn open_run<'a>(&'a mut self, most: usize, buffer: &'a mut CycleBuffer) -> OpenRun<'a> {
+        debug_assert!(self.len >= 2, "a run opens on two entries or more");
+        let depth = self.len - 1;
+        let room = depth + most + 2;
+        if self.slots.len() < room {
+            self.slots.resize(room, Reversal::default());
+        }
+        // A run closes at most one range per entry it can reach.
+        if buffer.pairs.len() < room {
+            buffer.pairs.resize(room, [Reversal::default(); 2]);
+            buffer.halves.resize(room, 0);
+        }
+        let top = self.slots[depth];
+        let y = range_bits(top.value, self.slots[depth - 1].value);
+        OpenRun {
+            stack: &mut self.slots[..],
+            pairs: &mut buffer.pairs[..],
+            halves: &mut buffer.halves[..],
+            at: Top {
+                depth,
+                top,
+                y,
+                cycles: 0,
+                halves: 0,
+            },
+            len: Some(&mut self.len),
+        }
     }
 
     /// [`push_reversals_branch_free`] on this stack: the same cycles, order

@@ -20,6 +20,8 @@ use super::error::{FatigueError, non_negative};
 pub use super::finite::first_non_finite;
 use super::rainflow::{count_residue, push_reversal};
 use super::reversals::ReversalDetector;
+use super::word_count::count_words;
+use super::word_steps::WordKernel;
 
 /// Samples processed per block: the reversal buffer stays in L1 cache.
 const BLOCK: usize = 2048;
@@ -67,6 +69,9 @@ pub struct RainflowCounter {
     cycles: CycleBuffer,
     /// The stack while a chunk is counted (copied from and back to `state`).
     work: WorkStack,
+    /// The word kernel of the ungated extraction (not part of the state:
+    /// every kernel gives the same reversals).
+    kernel: WordKernel,
 }
 
 impl RainflowCounter {
@@ -87,7 +92,16 @@ impl RainflowCounter {
             buffer: vec![Reversal::default(); BLOCK + 1],
             cycles: CycleBuffer::default(),
             work: WorkStack::default(),
+            kernel: WordKernel::detect(),
         })
+    }
+
+    /// The same counter with the word masks built by `kernel` (by default
+    /// the fastest this CPU runs); the cycles and the state are the same with
+    /// every kernel, which the tests check and the benchmarks compare.
+    pub fn with_word_kernel(mut self, kernel: WordKernel) -> Self {
+        self.kernel = kernel;
+        self
     }
 
     /// Goes back to a state this counter held before.
@@ -116,8 +130,24 @@ impl RainflowCounter {
             return Err(self.non_finite(samples, k));
         }
         self.work.load(&self.state.stack);
-        for block in samples.chunks(BLOCK) {
+        let mut done = 0;
+        while done < samples.len() {
+            let rest = &samples[done..];
+            if self.counts_from_words() {
+                let counted = count_words::<_, false>(
+                    self.kernel,
+                    &mut self.state.detector,
+                    &mut self.work,
+                    &mut self.cycles,
+                    rest,
+                    sink,
+                );
+                debug_assert!(counted.is_ok(), "the chunk was checked");
+                break;
+            }
+            let block = &rest[..rest.len().min(BLOCK)];
             self.count_block(block, sink);
+            done += block.len();
         }
         self.work.store(&mut self.state.stack);
         Ok(())
@@ -139,13 +169,35 @@ impl RainflowCounter {
         let checkpoint = sink.checkpoint();
         let detector = self.state.detector.clone();
         self.work.load(&self.state.stack);
-        for (b, block) in samples.chunks(BLOCK).enumerate() {
-            match self.state.detector.extract_checked(block, &mut self.buffer) {
-                Ok(n) => self.work.push(&self.buffer[..n], sink, &mut self.cycles),
+        let mut done = 0;
+        while done < samples.len() {
+            let rest = &samples[done..];
+            let counted = if self.counts_from_words() {
+                count_words::<_, true>(
+                    self.kernel,
+                    &mut self.state.detector,
+                    &mut self.work,
+                    &mut self.cycles,
+                    rest,
+                    sink,
+                )
+                .map(|()| rest.len())
+            } else {
+                let block = &rest[..rest.len().min(BLOCK)];
+                self.state
+                    .detector
+                    .extract_checked_with(self.kernel, block, &mut self.buffer)
+                    .map(|n| {
+                        self.work.push(&self.buffer[..n], sink, &mut self.cycles);
+                        block.len()
+                    })
+            };
+            match counted {
+                Ok(len) => done += len,
                 Err(k) => {
                     self.state.detector = detector;
                     sink.roll_back(checkpoint);
-                    return Err(self.non_finite(samples, b * BLOCK + k));
+                    return Err(self.non_finite(samples, done + k));
                 }
             }
         }
@@ -153,10 +205,18 @@ impl RainflowCounter {
         Ok(())
     }
 
+    /// Whether the rest of a chunk can be counted straight from the word
+    /// masks ([`count_words`]): no gate, the direction known and two
+    /// reversals on the stack (true after the first few reversals).
+    fn counts_from_words(&self) -> bool {
+        let detector = &self.state.detector;
+        detector.hysteresis == 0.0 && detector.direction != 0 && self.work.len() >= 2
+    }
+
     /// One block of finite samples: its reversals onto the work stack.
     #[inline(always)]
     fn count_block<S: CycleSink + ?Sized>(&mut self, block: &[f64], sink: &mut S) {
-        let n = self.state.detector.extract(block, &mut self.buffer);
+        let n = self.state.detector.extract_with(self.kernel, block, &mut self.buffer);
         self.work.push(&self.buffer[..n], sink, &mut self.cycles);
     }
 
@@ -430,6 +490,54 @@ mod tests {
         })
     }
 
+    /// Alternating peaks and valleys whose amplitude grows for a while (each
+    /// reversal closes the range holding the starting point: half cycles)
+    /// and then shrinks (the stack grows deep), then one large swing that
+    /// closes the deep stack in one cascade; every sample is a reversal, so
+    /// the words walk 63 or 64 set bits.
+    fn funnels() -> impl Strategy<Value = Vec<f64>> {
+        prop::collection::vec((1usize..300, 1usize..600, 1i32..4), 1..4).prop_map(|funnels| {
+            let mut samples = Vec::new();
+            for (growing, shrinking, step) in funnels {
+                let amplitudes = (1..=growing).chain((1..=shrinking).rev());
+                for (k, a) in amplitudes.enumerate() {
+                    let a = f64::from(step) * a as f64;
+                    samples.push(if k % 2 == 0 { a } else { -a });
+                }
+                let last = samples.last().copied().unwrap_or(0.0);
+                samples.push(if last > 0.0 { -1e4 } else { 1e4 });
+            }
+            samples
+        })
+    }
+
+    /// A whole-history count with the given word kernel, through `feed` or
+    /// `feed_transactional`, in chunks of `sizes` (cycled), the state saved
+    /// to JSON and restored between chunks.
+    fn count_with_kernel(samples: &[f64], sizes: &[usize], kernel: WordKernel, transactional: bool) -> Vec<Cycle> {
+        let mut counter = RainflowCounter::new(0.0).unwrap().with_word_kernel(kernel);
+        let mut cycles = Vec::new();
+        let mut rest = samples;
+        for &size in sizes.iter().cycle() {
+            if rest.is_empty() {
+                break;
+            }
+            let (chunk, next) = rest.split_at(size.min(rest.len()));
+            if transactional {
+                counter.feed_transactional(chunk, &mut cycles).unwrap();
+            } else {
+                counter.feed(chunk, &mut cycles).unwrap();
+            }
+            rest = next;
+            let saved = serde_json::to_string(counter.state()).unwrap();
+            counter = RainflowCounter::from_state(serde_json::from_str(&saved).unwrap())
+                .unwrap()
+                .with_word_kernel(kernel);
+        }
+        counter.residue_cycles(&mut cycles);
+        cycles
+    }
+
     /// Integer-valued levels held for 1 to 4 samples: many plateaus, also at
     /// the start and end of the history.
     fn signal_with_plateaus() -> impl Strategy<Value = Vec<f64>> {
@@ -628,6 +736,60 @@ mod tests {
             }
             counter.residue_cycles(&mut cycles);
             prop_assert_eq!(cycles, expected);
+        }
+
+        /// Both word kernels (portable, and the detected one: AVX2 here), fed
+        /// through `feed` and `feed_transactional` in random chunks with the
+        /// state saved to JSON and restored between them: exactly the cycles
+        /// of the plain ASTM E1049-85 three-point count, so the count straight
+        /// from the word masks is exact with either kernel, over words with
+        /// and without plateaus, deep stacks and cascades of half cycles.
+        #[test]
+        fn both_word_kernels_count_exactly(samples in prop_oneof![walk_with_rare_plateaus(), long_walk(), funnels()],
+                                           sizes in prop::collection::vec(1usize..1500, 1..6)) {
+            let expected = plain_astm_three_point(&samples, 0.0);
+            for kernel in [WordKernel::Portable, WordKernel::detect()] {
+                for transactional in [false, true] {
+                    let got = count_with_kernel(&samples, &sizes, kernel, transactional);
+                    prop_assert_eq!(&got, &expected, "{:?}, transactional {}", kernel, transactional);
+                }
+            }
+        }
+
+        /// A NaN or an infinity anywhere in a chunk fed to
+        /// `feed_transactional`, with either word kernel: the error names its
+        /// global index, the state is unchanged and the sink holds exactly
+        /// what it held before the call; counting then goes on as if the
+        /// chunk had never been offered.
+        #[test]
+        fn both_word_kernels_roll_back_a_non_finite_chunk(samples in walk_with_rare_plateaus(),
+                                                          split in any::<prop::sample::Index>(),
+                                                          at in any::<prop::sample::Index>(),
+                                                          bad in prop::sample::select(vec![f64::NAN, f64::INFINITY, f64::NEG_INFINITY])) {
+            let split = split.index(samples.len());
+            let (head, tail) = samples.split_at(split);
+            prop_assume!(!tail.is_empty());
+            let mut poisoned = tail.to_vec();
+            let k = at.index(tail.len());
+            poisoned[k] = bad;
+            for kernel in [WordKernel::Portable, WordKernel::detect()] {
+                let mut counter = RainflowCounter::new(0.0).unwrap().with_word_kernel(kernel);
+                let mut cycles = Vec::new();
+                counter.feed_transactional(head, &mut cycles).unwrap();
+                let (state, held) = (counter.state().clone(), cycles.clone());
+                let err = counter.feed_transactional(&poisoned, &mut cycles).unwrap_err();
+                let index = (split + k) as u64;
+                let named = match err {
+                    FatigueError::NonFiniteSample { index, .. } => Some(index),
+                    _ => None,
+                };
+                prop_assert_eq!(named, Some(index));
+                prop_assert_eq!(counter.state(), &state);
+                prop_assert_eq!(&cycles, &held);
+                counter.feed_transactional(tail, &mut cycles).unwrap();
+                counter.residue_cycles(&mut cycles);
+                prop_assert_eq!(&cycles, &plain_astm_three_point(&samples, 0.0));
+            }
         }
 
         /// With a hysteresis gate every counted range exceeds the gate.

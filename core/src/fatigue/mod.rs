@@ -24,6 +24,7 @@ pub mod miner;
 pub mod rainflow;
 pub mod reversals;
 pub mod sn_curve;
+pub mod word_count;
 pub mod word_steps;
 
 pub use accumulator::{DamageReport, FatigueAccumulator, FatigueState};

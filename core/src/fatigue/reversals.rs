@@ -187,7 +187,7 @@ impl ReversalDetector {
 
     /// The value the next sample is compared with.
     #[inline(always)]
-    fn pending_value(&self) -> f64 {
+    pub(crate) fn pending_value(&self) -> f64 {
         self.pending.unwrap_or_default().value
     }
 
@@ -195,12 +195,9 @@ impl ReversalDetector {
     /// of rising steps. `out` holds `WORD + 1` entries.
     #[inline(always)]
     fn extract_word(&mut self, word: &[f64; WORD], rising_steps: u64, out: &mut [Reversal]) -> usize {
-        let pending = self.pending.unwrap_or_default();
-        // Every step rises or falls: the sample before a step that turns the
-        // direction is a reversal; bit 0 confirms the pending extreme.
-        let turns = rising_steps ^ ((rising_steps << 1) | u64::from(self.direction > 0));
+        let turns = self.turns(rising_steps);
         let base = self.samples_seen;
-        out[0] = pending;
+        out[0] = self.pending.unwrap_or_default();
         let mut m = (turns & 1) as usize;
         let mut rest = turns & !1;
         while rest != 0 {
@@ -212,14 +209,51 @@ impl ReversalDetector {
             m += 1;
             rest &= rest - 1;
         }
+        self.end_word(word, rising_steps);
+        m
+    }
+
+    /// [`Self::extract_word`] handing each reversal to `to` as the walk over
+    /// the set bits finds it, in order, with no buffer in between.
+    #[inline(always)]
+    pub(crate) fn walk_word(&mut self, word: &[f64; WORD], rising_steps: u64, to: &mut impl TakeReversal) {
+        let turns = self.turns(rising_steps);
+        let base = self.samples_seen;
+        if turns & 1 != 0 {
+            to.take(self.pending.unwrap_or_default());
+        }
+        let mut rest = turns & !1;
+        while rest != 0 {
+            let j = rest.trailing_zeros() as usize;
+            to.take(Reversal {
+                value: word[(j - 1) % WORD],
+                index: base + j as u64 - 1,
+            });
+            rest &= rest - 1;
+        }
+        self.end_word(word, rising_steps);
+    }
+
+    /// Bit `j` set: the sample before sample `j` of the word is a reversal
+    /// (bit 0: the pending extreme), since every step of a word without a
+    /// plateau rises or falls and a step that turns the direction confirms
+    /// the sample before it.
+    #[inline(always)]
+    fn turns(&self, rising_steps: u64) -> u64 {
+        rising_steps ^ ((rising_steps << 1) | u64::from(self.direction > 0))
+    }
+
+    /// After a word without a plateau: its last sample is the pending
+    /// extreme, in the direction of the last step.
+    #[inline(always)]
+    fn end_word(&mut self, word: &[f64; WORD], rising_steps: u64) {
         let last = WORD - 1;
-        self.samples_seen = base + WORD as u64;
         self.pending = Some(Reversal {
             value: word[last],
-            index: base + last as u64,
+            index: self.samples_seen + last as u64,
         });
+        self.samples_seen += WORD as u64;
         self.direction = if (rising_steps >> last) & 1 == 1 { 1 } else { -1 };
-        m
     }
 
     /// Gate 0, per sample: the running extreme is always the previous sample,
@@ -227,7 +261,7 @@ impl ReversalDetector {
     /// last sample that moved (a plateau's first sample); no floating-point
     /// dependency chain runs through the loop.
     #[inline(always)]
-    fn extract_samples(&mut self, rest: &[f64], out: &mut [Reversal]) -> usize {
+    pub(crate) fn extract_samples(&mut self, rest: &[f64], out: &mut [Reversal]) -> usize {
         let base = self.samples_seen;
         let pending = self.pending.unwrap_or_default();
         let mut previous = pending.value;
@@ -322,6 +356,12 @@ impl ReversalDetector {
     pub fn pending(&self) -> Option<Reversal> {
         self.pending
     }
+}
+
+/// Takes reversals one at a time, in order, as
+/// [`ReversalDetector::walk_word`] finds them.
+pub(crate) trait TakeReversal {
+    fn take(&mut self, reversal: Reversal);
 }
 
 /// The gate-0 word loop of one [`ReversalDetector::extract_with`] call as an
