@@ -3,82 +3,101 @@
 //! array, in the same run.
 //!
 //! Figures (criterion medians, all from one run, one thread; AMD EPYC (Zen 1)
-//! 2-core VM shared with other builds, load average 0.9 to 1.0):
+//! 2-core VM shared with other work, load average 1.0 to 1.5):
 //!
 //! | bench                                      | median   | / sum | M samples/s |
 //! |--------------------------------------------|----------|-------|-------------|
-//! | sum_baseline                               | 11.17 ms | 1.0   | 895         |
-//! | count_transactional (one pass)             | 48.94 ms | 4.38  | 204         |
-//! | count_from_raw_samples (`feed`, two passes)| 63.66 ms | 5.70  | 157         |
-//! | count_with_slice_stack                     | 67.86 ms | 6.07  | 147         |
-//! | finite_check_only                          | 8.91 ms  | 0.80  | 1122        |
-//! | reversal_extraction_only                   | 11.76 ms | 1.05  | 850         |
-//! | reversal_extraction_checked                | 11.81 ms | 1.06  | 847         |
-//! | reversal_extraction_only_portable          | 18.29 ms | 1.64  | 547         |
-//! | reversal_extraction_checked_portable       | 21.78 ms | 1.95  | 459         |
-//! | stack_reduction_only (slice stack)         | 47.07 ms | 4.21  | 5.0 M reversals |
-//! | stack_reduction_branch_free_first_closure  | 40.31 ms | 3.61  | 5.0 M reversals |
+//! | sum_baseline                               | 11.27 ms | 1.0   | 887         |
+//! | count_transactional (one pass)             | 43.02 ms | 3.82  | 232         |
+//! | count_transactional_portable               | 52.79 ms | 4.68  | 189         |
+//! | count_from_raw_samples (`feed`, two passes)| 59.74 ms | 5.30  | 167         |
+//! | count_with_slice_stack                     | 66.24 ms | 5.88  | 151         |
+//! | finite_check_only                          | 7.70 ms  | 0.68  | 1299        |
+//! | reversal_extraction_only                   | 11.71 ms | 1.04  | 854         |
+//! | reversal_extraction_checked                | 12.03 ms | 1.07  | 831         |
+//! | reversal_extraction_only_portable          | 18.68 ms | 1.66  | 535         |
+//! | reversal_extraction_checked_portable       | 21.87 ms | 1.94  | 457         |
+//! | stack_reduction_only (slice stack)         | 46.19 ms | 4.10  | 5.0 M reversals |
+//! | stack_reduction_branch_free_first_closure  | 39.49 ms | 3.50  | 5.0 M reversals |
 //!
-//! Earlier runs of the extraction alone (load 1.6 to 3.6): sum 11.88 / 11.52
-//! ms, extraction 11.96 / 11.86 ms (1.01x / 1.03x), checked 12.02 / 11.96 ms.
-//! The two `feed` benches hand their cycles to a closure over two locals,
-//! which costs more per cycle than the `Summary` struct of the others.
+//! The run before (load 1.3 to 1.4): sum 10.94 ms, count_transactional 43.01
+//! ms (3.93x, 233 M samples/s), portable 52.88 ms. Both targets are met: at
+//! least 200 M samples/s and at most 4x the sum. The two `feed` benches hand
+//! their cycles to a closure over two locals, which costs more per cycle than
+//! the `Summary` struct of the others; `feed` also checks the whole chunk for
+//! non-finite samples first, a separate memory-bound pass over the 80 MB.
+//! `feed_transactional` keeps the same promise (an error leaves the sink as
+//! it was) for sinks that can roll back (sums, lists): each 64-sample word is
+//! checked as it is read and a late error rolls the sink back.
 //!
-//! The 200 M samples/s target is met; the 4x the sum is not (4.38x).
-//! `feed` promises that an error sends nothing to the sink, so it checks the
-//! whole chunk for non-finite samples first, a separate memory-bound pass
-//! over the 80 MB (0.8x the sum). `feed_transactional` keeps the same promise
-//! for sinks that can roll back (sums, lists): each 64-sample word is checked
-//! as the extraction reads it and a late error rolls the sink back, so the
-//! samples come from memory once and in step with the counting. What limits
-//! it now is the stack: the branch-free stack alone, over reversals extracted
-//! beforehand, costs 3.6x the sum, nearly the whole 4x budget, and the
-//! extraction adds about one sum. Counted with valgrind's cachegrind on 2 M
-//! samples of the same walk, the one-pass count executes about 47
-//! instructions per sample: 8.5 in the extraction and 76 per reversal (38
-//! per sample) in the stack and the delivery to the sink, of which about 10
-//! are slice bounds checks; at the measured 204 M samples/s that is about
-//! 3.5 instructions per clock on this 4-wide core, so the count is bound by
-//! the number of instructions, not by a dependency chain: two independent
-//! stacks interleaved in one loop (a probe in a standalone harness, best of
-//! 15 runs, not a count) ran only 6 % faster than one. Its "does X >= Y close a cycle?" is a coin toss per reversal (60
-//! % none, 31 % one, 7.6 % two, 1 % three), so the slice stack pays about one
-//! misprediction every two reversals, and the branch-free first closure
-//! spends about 55 instructions per reversal (loads of the three entries
-//! below the top, the pushed top and the candidate cycle stored, depth and
-//! cursor by masks). The cycles of each run of 256 reversals go to the sink
-//! after the run, the full cycles between two half cycles in one tight loop
-//! (about 16 instructions a cycle with this sink); delivering one cycle of
-//! the previous run per reversal, interleaved with the pushes, which asked
-//! per cycle whether it was a half cycle, took 7 % longer in the whole count
-//! (61.0 / 63.1 ms against 57.8 / 57.4 ms with the portable extraction, runs
-//! alternated). Splitting a block into parts counted on independent stacks
-//! and then reducing the residues does give the right cycles in random
-//! trials, but not in counting order: with residue (0, 4) before it, the
-//! part (1, 6, 2, 7) counted alone closes (6, 2) at 7 and leaves (1, 7),
-//! whose merge with the residue closes (4, 1) after it; the whole history
-//! closes (4, 1) at 6, before (6, 2).
+//! How the count runs (gate 0): the word kernel builds a word's mask of
+//! rising steps; the set-bit walk over its turns hands each reversal straight
+//! to the stack push (`word_count`), so no reversal is written to a buffer and
+//! read back; the push closes its first cycle branch-free (the candidate
+//! cycle stored unconditionally, depth, cursor and range Y by mask blends),
+//! and the cycles of each run of 8 words go to the sink after the run. Before
+//! (extract a block into a buffer, then push the buffer) the same count took
+//! 48.94 ms (4.38x the sum of that run, 204 M samples/s); in one probe (best
+//! of 11 runs, alternated binaries) the fused walk took 45.0 ms against 49.4
+//! ms, and one bounds check for the stack window in place of two took it to
+//! 43.2 ms. Counted with valgrind's cachegrind on 2 M samples of the same
+//! walk, the count now executes about 39 instructions per sample (47 before),
+//! about 78 per reversal, at about 3.5 per clock on this 4-wide core, so it
+//! is bound by the number of instructions. Cachegrind's branch simulation
+//! counts 0.18 mispredictions per reversal: about half at the second closure
+//! (9 % of reversals close two or more ranges, a coin toss each time), one
+//! per word at the exit of the bit walk, one per two words at its first bit
+//! (the pending extreme confirmed or not), the rest in the closing loop.
 //!
-//! Also measured and not kept (same cycles, order and stack, each against
-//! the kept step in the same run, some in a standalone harness over the same
-//! 5 M reversals, best of 25 runs there): skipping the reversals that cannot close
-//! anything. A reversal whose range X_k to the one before is below X_(k-1)
-//! closes nothing (if the one before closed nothing, Y = X_(k-1); if it
-//! closed cycles, its Y ends on an entry beyond the one it was pushed on, so
-//! Y >= X_(k-1)), which leaves half the reversals as plain pushes found from
-//! a precomputed bit mask. Both a stack of links through the reversal buffer
-//! and an array stack with the pushes between two such events copied in
-//! bulk came out slower (54 to 66 ms for the stack alone against 41 ms in the
-//! harness): the work per event doubled and the mask pass alone cost 0.9x
-//! the sum. Also
-//! slower: a fixed-size cycle buffer written through a mask (3 instructions
-//! fewer per reversal, 2 % more time), stacks of positions into the reversal
-//! buffer, fixed power-of-two stack arrays, `[f64; 2]` and `[u64; 2]` stack
-//! entries (to move a reversal in one 16-byte store), the slow path out of
-//! line (8 % slower), other run (128, 1024) and block (4096, 8192) sizes.
+//! Measured in this design and not kept (same cycles; probes best of 11 runs,
+//! binaries alternated): the first reversal of a word by a select instead of
+//! a branch (fewer instructions, no faster); the bit walk unrolled by two
+//! (3 instructions fewer per reversal, 2 % slower); the half-cycle positions
+//! pushed to a `Vec` (more instructions, no faster); the candidate cycle's
+//! first reversal copied from the stack slot (2 % slower); the range as the
+//! bits of the difference shifted left by one (the absolute value in one
+//! shift, but the compiler then derived the closure mask twice: 5 % slower);
+//! runs of 2 or 4 words (about 1 % slower; 16 the same as 8).
 //!
-//! The extraction costs about the sum, the word check as good as free (1.01x
-//! either way; the portable kernel, in the same run, 1.56x and 1.84x). Where
+//! The stack alone, over reversals extracted beforehand: the slice stack's
+//! "does X >= Y close a cycle?" is a coin toss per reversal (60 % none, 31 %
+//! one, 7.6 % two, 1 % three), so it pays about one misprediction every two
+//! reversals; the branch-free first closure spends about 55 instructions per
+//! reversal (loads of the three entries below the top, the pushed top and the
+//! candidate cycle stored, depth and cursor by masks). Two independent stacks
+//! interleaved in one loop (a probe in a standalone harness, best of 15 runs)
+//! ran only 6 % faster than one. The cycles of a run go to the sink after
+//! it, the full cycles between two half cycles in one tight loop; delivering
+//! one cycle of the previous run per reversal, interleaved with the pushes,
+//! which asked per cycle whether it was a half cycle, took 7 % longer in the
+//! whole count (61.0 / 63.1 ms against 57.8 / 57.4 ms with the portable
+//! extraction, runs alternated). Splitting a block into parts counted on
+//! independent stacks and then reducing the residues does give the right
+//! cycles in random trials, but not in counting order: with residue (0, 4)
+//! before it, the part (1, 6, 2, 7) counted alone closes (6, 2) at 7 and
+//! leaves (1, 7), whose merge with the residue closes (4, 1) after it; the
+//! whole history closes (4, 1) at 6, before (6, 2).
+//!
+//! Also measured and not kept, for the stack over a buffer of reversals (same
+//! cycles, order and stack, each against the kept step in the same run, some
+//! in a standalone harness over the same 5 M reversals, best of 25 runs
+//! there): skipping the reversals that cannot close anything. A reversal
+//! whose range X_k to the one before is below X_(k-1) closes nothing (if the
+//! one before closed nothing, Y = X_(k-1); if it closed cycles, its Y ends on
+//! an entry beyond the one it was pushed on, so Y >= X_(k-1)), which leaves
+//! half the reversals as plain pushes found from a precomputed bit mask. Both
+//! a stack of links through the reversal buffer and an array stack with the
+//! pushes between two such events copied in bulk came out slower (54 to 66
+//! ms for the stack alone against 41 ms in the harness): the work per event
+//! doubled and the mask pass alone cost 0.9x the sum. Also slower: a
+//! fixed-size cycle buffer written through a mask (3 instructions fewer per
+//! reversal, 2 % more time), stacks of positions into the reversal buffer,
+//! fixed power-of-two stack arrays, `[f64; 2]` and `[u64; 2]` stack entries
+//! (to move a reversal in one 16-byte store), the slow path out of line (8 %
+//! slower), other run (128, 1024) and block (4096, 8192) sizes.
+//!
+//! The extraction alone costs about the sum, the word check as good as free
+//! (earlier runs: 1.01x either way; the portable kernel 1.56x and 1.84x). Where
 //! the CPU has AVX2 (detected at run time; `pulp`'s safe intrinsics; the
 //! whole word loop compiled with AVX2), each group of four samples is one
 //! subtraction of the four predecessors: one `movemask` of the differences
@@ -197,17 +216,23 @@ fn bench(c: &mut Criterion) {
     });
     // One pass: each block checked for non-finite samples while in cache,
     // then counted; a rollback sink makes a late error undoable.
-    group.bench_function("count_transactional", |b| {
-        b.iter(|| {
-            let mut counter = RainflowCounter::new(0.0).expect("valid gate");
-            let mut sink = Summary::default();
-            counter
-                .feed_transactional(black_box(&signal), &mut sink)
-                .expect("finite signal");
-            counter.residue_cycles(&mut sink);
-            black_box((sink.count, sink.largest))
-        })
-    });
+    // With the detected word kernel (AVX2 here) and with the portable one.
+    for (name, kernel) in [
+        ("count_transactional", WordKernel::detect()),
+        ("count_transactional_portable", WordKernel::Portable),
+    ] {
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                let mut counter = RainflowCounter::new(0.0).expect("valid gate").with_word_kernel(kernel);
+                let mut sink = Summary::default();
+                counter
+                    .feed_transactional(black_box(&signal), &mut sink)
+                    .expect("finite signal");
+                counter.residue_cycles(&mut sink);
+                black_box((sink.count, sink.largest))
+            })
+        });
+    }
     // The counter's own steps with the slice stack in place of the buffered
     // branch-free one, to compare the two in the whole count.
     group.bench_function("count_with_slice_stack", |b| {
