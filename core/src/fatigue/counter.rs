@@ -268,20 +268,7 @@ mod tests {
 
     /// Chunked count with the state saved to JSON and restored between chunks.
     fn count_chunked(samples: &[f64], hysteresis: f64, sizes: &[usize]) -> Vec<Cycle> {
-        let mut counter = RainflowCounter::new(hysteresis).unwrap();
-        let mut cycles = Vec::new();
-        let mut rest = samples;
-        let mut k = 0;
-        while !rest.is_empty() {
-            let n = sizes[k % sizes.len()].min(rest.len());
-            counter.feed(&rest[..n], &mut cycles).unwrap();
-            rest = &rest[n..];
-            k += 1;
-            let saved = serde_json::to_string(counter.state()).unwrap();
-            counter = RainflowCounter::from_state(serde_json::from_str(&saved).unwrap()).unwrap();
-        }
-        counter.residue_cycles(&mut cycles);
-        cycles
+        count_with_kernel(samples, hysteresis, sizes, WordKernel::detect(), false)
     }
 
     fn range_count_mean(cycles: &[Cycle]) -> Vec<(f64, f64, f64)> {
@@ -514,8 +501,14 @@ mod tests {
     /// A whole-history count with the given word kernel, through `feed` or
     /// `feed_transactional`, in chunks of `sizes` (cycled), the state saved
     /// to JSON and restored between chunks.
-    fn count_with_kernel(samples: &[f64], sizes: &[usize], kernel: WordKernel, transactional: bool) -> Vec<Cycle> {
-        let mut counter = RainflowCounter::new(0.0).unwrap().with_word_kernel(kernel);
+    fn count_with_kernel(
+        samples: &[f64],
+        hysteresis: f64,
+        sizes: &[usize],
+        kernel: WordKernel,
+        transactional: bool,
+    ) -> Vec<Cycle> {
+        let mut counter = RainflowCounter::new(hysteresis).unwrap().with_word_kernel(kernel);
         let mut cycles = Vec::new();
         let mut rest = samples;
         for &size in sizes.iter().cycle() {
@@ -750,7 +743,7 @@ mod tests {
             let expected = plain_astm_three_point(&samples, 0.0);
             for kernel in [WordKernel::Portable, WordKernel::detect()] {
                 for transactional in [false, true] {
-                    let got = count_with_kernel(&samples, &sizes, kernel, transactional);
+                    let got = count_with_kernel(&samples, 0.0, &sizes, kernel, transactional);
                     prop_assert_eq!(&got, &expected, "{:?}, transactional {}", kernel, transactional);
                 }
             }
