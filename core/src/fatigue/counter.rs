@@ -134,14 +134,7 @@ impl RainflowCounter {
         while done < samples.len() {
             let rest = &samples[done..];
             if self.counts_from_words() {
-                let counted = count_words::<_, false>(
-                    self.kernel,
-                    &mut self.state.detector,
-                    &mut self.work,
-                    &mut self.cycles,
-                    rest,
-                    sink,
-                );
+                let counted = self.count_from_words::<_, false>(rest, sink);
                 debug_assert!(counted.is_ok(), "the chunk was checked");
                 break;
             }
@@ -173,15 +166,7 @@ impl RainflowCounter {
         while done < samples.len() {
             let rest = &samples[done..];
             let counted = if self.counts_from_words() {
-                count_words::<_, true>(
-                    self.kernel,
-                    &mut self.state.detector,
-                    &mut self.work,
-                    &mut self.cycles,
-                    rest,
-                    sink,
-                )
-                .map(|()| rest.len())
+                self.count_from_words::<_, true>(rest, sink).map(|()| rest.len())
             } else {
                 let block = &rest[..rest.len().min(BLOCK)];
                 self.state
@@ -203,6 +188,24 @@ impl RainflowCounter {
         }
         self.work.store(&mut self.state.stack);
         Ok(())
+    }
+
+    /// The rest of a chunk counted straight from the word masks
+    /// ([`count_words`]; `Err(k)`: `rest[k]` is not finite, when `CHECKED`).
+    #[inline(always)]
+    fn count_from_words<S: CycleSink + ?Sized, const CHECKED: bool>(
+        &mut self,
+        rest: &[f64],
+        sink: &mut S,
+    ) -> Result<(), usize> {
+        count_words::<_, CHECKED>(
+            self.kernel,
+            &mut self.state.detector,
+            &mut self.work,
+            &mut self.cycles,
+            rest,
+            sink,
+        )
     }
 
     /// Whether the rest of a chunk can be counted straight from the word
