@@ -7,7 +7,7 @@
 
 use hydrotwin_core::mech::{
     BeamOrientation, Gravity, GravityPoint, Hinge, LengthControlledRod, MomentKind, NodalLoad, NodeDofs, OffsetBeam,
-    PointMass, ReissnerBeam, SectionProperties, TranslationalSpring, add_node,
+    Payload, PointMass, ReissnerBeam, SectionProperties, TranslationalSpring, add_node,
 };
 use hydrotwin_core::model::jacobian_check::{JacobianCheck, StateBox, check_at, check_jacobians, check_residual_only};
 use hydrotwin_core::model::{Element, Interpolation, Model, Signal, Signals};
@@ -187,6 +187,21 @@ fn point_mass_tangents_match_finite_differences() {
     let j = Matrix3::new(3.0, 0.2, -0.1, 0.2, 2.0, 0.3, -0.1, 0.3, 1.5);
     let mass = PointMass::new("mass-1", nodes[0], 5.0, j).unwrap();
     check(&mass, &Signals::new(), &node_box(1), 0.0);
+}
+
+/// Payload (mass from a signal, mid-transfer at t = 0.6 of a 0..1 s pick-up):
+/// the scaled point mass and its weight.
+#[test]
+fn payload_tangents_match_finite_differences() {
+    let (_m, nodes) = two_nodes();
+    let mut signals = Signals::new();
+    let m = signals.add(
+        "payload",
+        Signal::ramp(0.0, 1.0, 0.0, 800.0, Interpolation::Smoothstep).unwrap(),
+    );
+    let j = Matrix3::new(3.0, 0.2, -0.1, 0.2, 2.0, 0.3, -0.1, 0.3, 1.5);
+    let payload = Payload::new("payload-1", nodes[0], 1000.0, j, Vector3::new(0.0, -9.81, 0.0), m).unwrap();
+    check(&payload, &signals, &node_box(1), 0.6);
 }
 
 /// Gravity with offset mass points (lever load and its geometric stiffness) and a scaling signal.

@@ -11,6 +11,7 @@ use super::cylinder::{CylinderSpec, FrictionSpec};
 use super::description::MachineDescription;
 use super::fault::{Fault, Faults, MachineError};
 use super::hydraulics::{ComponentSpec, FluidSpec};
+use super::payload::{Lift, PayloadMassSpec, lifts_signal};
 use super::sensor::Sensor;
 use super::structure::{SectionSpec, ShapeSpec, StructuralElementSpec};
 use crate::coupled::{
@@ -28,8 +29,8 @@ use crate::hyd::{
 use crate::mech::reduced::{CraigBampton, ReducedBody, add_modal_unknowns};
 use crate::mech::{
     BeamOrientation, Gravity, GravityPoint, Hinge, LengthControlledRod, Material, MechError, MomentKind, NodalLoad,
-    NodeDofs, OffsetBeam, PointMass, ReissnerBeam, SectionProperties, SectionShape, ShapedSection, TranslationalSpring,
-    add_node,
+    NodeDofs, OffsetBeam, Payload, PointMass, ReissnerBeam, SectionProperties, SectionShape, ShapedSection,
+    TranslationalSpring, add_node,
 };
 use crate::mech::{SlideFollower, SlidingJoint};
 use crate::model::{Element, Field, Model, Order, Prescribed, Signal, SignalId, UnknownId};
@@ -97,6 +98,25 @@ pub struct Quantity {
     pub source: QuantitySource,
 }
 
+/// A payload of a built machine.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MachinePayload {
+    /// Payload id (also the element's name).
+    pub id: String,
+    /// The structural node carrying it.
+    pub node: String,
+    /// Rated mass, kg.
+    pub rated_mass_kg: f64,
+    /// Transfer time of a pick-up or set-down, s.
+    pub transfer_s: f64,
+    /// The signal giving its mass in kg (replaced by estimated lifts).
+    pub mass_signal: SignalId,
+    /// The telemetry channel of a load cell that drives the mass, if any.
+    pub load_cell_channel: Option<String>,
+    /// Estimate its lifts from chamber pressures when no load cell is recorded.
+    pub estimate: bool,
+}
+
 /// A machine ready to simulate.
 #[derive(Debug)]
 pub struct Machine {
@@ -118,6 +138,8 @@ pub struct Machine {
     pub sensors: Vec<Sensor>,
     /// Weld hot spots.
     pub hot_spots: Vec<HotSpot>,
+    /// Payloads, in description order.
+    pub payloads: Vec<MachinePayload>,
 }
 
 /// Display unit for an SI unit name given by an element output.
@@ -157,6 +179,7 @@ impl Machine {
             initial_u: Vec::new(),
             gravity_points: Vec::new(),
             switches: HashMap::new(),
+            payloads: Vec::new(),
         };
         b.check_ids();
         b.inputs();
@@ -165,6 +188,7 @@ impl Machine {
         b.hydraulics();
         b.cylinders();
         b.gravity();
+        b.payloads();
         b.reduced_bodies();
         b.sliding_joints();
         unique(
@@ -187,6 +211,7 @@ impl Machine {
             structural_nodes,
             pressure_nodes,
             mut initial_u,
+            payloads,
             ..
         } = b;
         initial_u.resize(model.len(), 0.0);
@@ -201,6 +226,7 @@ impl Machine {
             quantities,
             sensors,
             hot_spots,
+            payloads,
         })
     }
 
@@ -273,6 +299,7 @@ struct Builder<'d> {
     initial_u: Vec<f64>,
     gravity_points: Vec<GravityPoint>,
     switches: HashMap<String, UnknownId>,
+    payloads: Vec<MachinePayload>,
 }
 
 fn unique<'a>(faults: &mut Faults, list: &str, ids: impl Iterator<Item = &'a str>) {
@@ -321,7 +348,8 @@ impl Builder<'_> {
             .map(|e| e.id())
             .chain(d.hydraulics.components.iter().map(|c| c.id()))
             .chain(d.cylinders.iter().map(|c| c.id.as_str()))
-            .chain(d.limit_switches.iter().map(|l| l.id.as_str()));
+            .chain(d.limit_switches.iter().map(|l| l.id.as_str()))
+            .chain(d.payloads.iter().map(|p| p.id.as_str()));
         unique(&mut self.faults, "elements and components", names);
     }
 
@@ -648,6 +676,69 @@ impl Builder<'_> {
                 "structure.gravity_m_s2",
                 gravity.map(|x| Box::new(x) as Box<dyn Element>),
             );
+        }
+    }
+
+    fn payloads(&mut self) {
+        let g = self.d.structure.gravity_m_s2.map_or(Vector3::zeros(), Vector3::from);
+        for (i, p) in self.d.payloads.iter().enumerate() {
+            let location = format!("payloads[{i}] ({})", p.id);
+            self.faults.positive(&location, "rated_mass_kg", p.rated_mass_kg);
+            self.faults.positive(&location, "transfer_s", p.transfer_s);
+            let node = self.node(&location, "node", &p.node);
+            let (signal, load_cell_channel) = match &p.mass {
+                PayloadMassSpec::Rated => (
+                    Some(
+                        self.model
+                            .signals
+                            .add(format!("{}.mass", p.id), Signal::constant(p.rated_mass_kg)),
+                    ),
+                    None,
+                ),
+                PayloadMassSpec::Input { input } => {
+                    let found = self.machine_inputs.iter().find(|m| &m.id == input).cloned();
+                    if let Some(m) = &found
+                        && m.unit.dimension() != crate::units::Dimension::Mass
+                    {
+                        self.faults.push(
+                            location.clone(),
+                            format!("mass input \"{input}\" is not in a mass unit (kg)"),
+                        );
+                    }
+                    (
+                        self.input(&location, "mass.input", input),
+                        found.and_then(|m| m.channel),
+                    )
+                }
+                PayloadMassSpec::Lifts { lifts } => {
+                    let lifts: Vec<Lift> = lifts.iter().map(Lift::from).collect();
+                    match lifts_signal(&lifts, p.transfer_s) {
+                        Ok(s) => (Some(self.model.signals.add(format!("{}.mass", p.id), s)), None),
+                        Err(e) => {
+                            self.faults.push(location.clone(), format!("mass.{e}"));
+                            (None, None)
+                        }
+                    }
+                }
+            };
+            let (Some(node), Some(signal)) = (node, signal) else {
+                continue;
+            };
+            let inertia = Matrix3::from_diagonal(&Vector3::from(p.inertia_kg_m2));
+            let payload = Payload::new(&p.id, node.dofs, p.rated_mass_kg, inertia, g, signal)
+                .map(|x| Box::new(x) as Box<dyn Element>)
+                .map_err(|e| e.to_string());
+            if self.add(&location, payload).is_some() {
+                self.payloads.push(MachinePayload {
+                    id: p.id.clone(),
+                    node: p.node.clone(),
+                    rated_mass_kg: p.rated_mass_kg,
+                    transfer_s: p.transfer_s,
+                    mass_signal: signal,
+                    load_cell_channel,
+                    estimate: p.estimate,
+                });
+            }
         }
     }
 

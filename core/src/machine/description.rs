@@ -11,6 +11,7 @@ use super::hot_spot::HotSpotSpec;
 use super::hydraulics::{FluidSpec, HydraulicsSpec};
 use super::input::InputSpec;
 use super::load::{Format, parse};
+use super::payload::PayloadSpec;
 use super::sensor::SensorSpec;
 use super::structure::StructureSpec;
 
@@ -132,6 +133,9 @@ pub struct MachineDescription {
     /// Limit switches on cylinder strokes that open and close orifices.
     #[serde(default)]
     pub limit_switches: Vec<LimitSwitchSpec>,
+    /// Payloads the machine picks up and sets down.
+    #[serde(default)]
+    pub payloads: Vec<PayloadSpec>,
 }
 
 impl MachineDescription {

@@ -15,10 +15,11 @@ mod hot_spot;
 pub mod hydraulics;
 mod input;
 mod load;
+pub mod payload;
 mod sensor;
 pub mod structure;
 
-pub use build::{Machine, MachineInput, PressureNode, Quantity, QuantitySource, StructuralNode};
+pub use build::{Machine, MachineInput, MachinePayload, PressureNode, Quantity, QuantitySource, StructuralNode};
 pub use description::{IntegratorSpec, MachineDescription, SimulationSpec};
 pub use fault::{Fault, Faults, MachineError};
 pub use hot_spot::HotSpotSpec;

@@ -1,7 +1,7 @@
 //! Structural elements (seed 000 ch. 2.2-2.3): geometrically exact beams
 //! with material rotation vectors as nodal unknowns, offset beams,
-//! length-controlled rods, springs, hinges, point masses, gravity and nodal
-//! loads. Every element implements [`crate::model::Element`] with exact
+//! length-controlled rods, springs, hinges, point masses, payloads picked up
+//! and set down, gravity and nodal loads. Every element implements [`crate::model::Element`] with exact
 //! `K`, `C` and `M`.
 
 mod beam;
@@ -14,6 +14,7 @@ mod load;
 mod mass;
 mod node;
 mod offset_beam;
+mod payload;
 pub mod reduced;
 mod rod;
 pub mod rotated;
@@ -30,6 +31,7 @@ pub use load::{MomentKind, NodalLoad};
 pub use mass::PointMass;
 pub use node::{NodeDofs, add_node};
 pub use offset_beam::OffsetBeam;
+pub use payload::Payload;
 pub use rod::LengthControlledRod;
 pub use section::{Material, SectionGeometry, SectionPoint, SectionProperties, SectionShape, ShapedSection};
 pub use slide_follower::SlideFollower;

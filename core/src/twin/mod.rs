@@ -6,7 +6,8 @@
 //!
 //! ```text
 //! run(machine, duty, options, progress) -> RunOutput | RunError
-//!   1. the duty cycle replaces the scenario of every input its channels drive
+//!   1. the duty cycle replaces the scenario of every input its channels drive;
+//!      each payload's lifts come from a load cell or are estimated (see [`payload`])
 //!   2. the consistent initial state at t = 0 (see [`initial_state`]: statics with
 //!      cylinders as rods, chamber pressures, hydraulic steady state, residual check)
 //!   3. implicit time integration to the end time, one row per output time
@@ -41,10 +42,12 @@ mod energy_balance;
 mod equilibrium;
 mod error;
 mod events;
+mod field_telemetry;
 mod hot_spots;
 mod initial_state;
 mod options;
 mod output;
+pub mod payload;
 mod run;
 mod sensor_fit;
 mod settings;
@@ -57,12 +60,13 @@ pub use energy_balance::{EnergyBalance, EnergyEntry, EnergyMeter};
 pub use equilibrium::{Equilibrium, initial_residual, static_equilibrium};
 pub use error::RunError;
 pub use events::input_events;
+pub use field_telemetry::{SensorModel, field_telemetry};
 pub use hot_spots::hot_spot_stresses;
 pub use initial_state::{INITIAL_RESIDUAL_LIMIT, InitialState, InitialStateError, initial_state};
 pub use options::{RunOptions, RunProgress};
 pub use output::{HotSpotSeries, RunOutput, SensorFit, Series};
 pub use run::run;
-pub use sensor_fit::sensor_fits;
+pub use sensor_fit::{FIT_RANGE_SHARE, noise_sd, sensor_fits};
 pub use settings::transient_options;
 pub use structure_frames::{Segment, SegmentKind, StructureFrames};
 

@@ -32,6 +32,13 @@ pub struct SensorFit {
     pub max_error: f64,
     /// Samples compared (measured samples within the run; gaps left out).
     pub samples: usize,
+    /// The channel's own noise, estimated from the data (see [`super::noise_sd`]).
+    pub noise_sd: f64,
+    /// Largest minus smallest measured value.
+    pub measured_range: f64,
+    /// Whether the model follows the measurement to within its noise
+    /// (`rms_error <= 3 noise_sd + 2 % of measured_range`).
+    pub follows: bool,
 }
 
 /// The stress history of one weld hot spot, ready for `fatigue`.
@@ -76,6 +83,8 @@ pub struct RunOutput {
     pub initial_residual_norm: f64,
     /// Wall-clock time of the run, s.
     pub wall_time_s: f64,
+    /// Where each payload's mass came from, and its lifts.
+    pub payloads: Vec<super::payload::PayloadReport>,
 }
 
 impl RunOutput {

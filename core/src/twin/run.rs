@@ -16,6 +16,7 @@ use super::hot_spots::hot_spot_stresses;
 use super::initial_state::initial_state;
 use super::options::{RunOptions, RunProgress};
 use super::output::{HotSpotSeries, RunOutput, Series};
+use super::payload::resolve_payloads;
 use super::sensor_fit::sensor_fits;
 use super::settings::{output_times, transient_options};
 use super::structure_frames::StructureFrames;
@@ -48,6 +49,7 @@ pub fn run(
         let names: Vec<&str> = sensor_channels.iter().map(String::as_str).collect();
         d.drive(machine, &names)?;
     }
+    let payloads = resolve_payloads(machine, duty);
     let machine: &Machine = machine;
     let sim = &machine.description.simulation;
     let t_end = options
@@ -150,5 +152,6 @@ pub fn run(
         static_newton_iterations: start.newton_iterations,
         initial_residual_norm: start.residual_norm,
         wall_time_s: started.elapsed().as_secs_f64(),
+        payloads,
     })
 }

@@ -3,6 +3,7 @@
 
 use hydrotwin_core::fatigue::{DamageModel, FatigueAccumulator, catalogue};
 use hydrotwin_core::twin::RunOutput;
+use hydrotwin_core::twin::payload::{PayloadReport, PayloadSource};
 use serde::{Deserialize, Serialize};
 
 use super::fatigue::HYSTERESIS_MPA;
@@ -17,6 +18,42 @@ pub struct SensorSummary {
     pub rms_error: f64,
     pub max_error: f64,
     pub samples: usize,
+    /// The channel's noise estimated from its data, in `unit`.
+    #[serde(default)]
+    pub noise_sd: f64,
+    /// The model follows this channel to within its noise (core `SensorFit::follows`).
+    #[serde(default = "yes")]
+    pub follows: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+/// One lift of a payload.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
+pub struct LiftSummary {
+    /// Start of the pick-up, s from the duty cycle's start (absent: carried from the start).
+    pub pick_up_s: Option<f64>,
+    /// Start of the set-down, s (absent: carried to the end).
+    pub set_down_s: Option<f64>,
+    pub mass_kg: f64,
+    /// Standard error of an estimated mass, kg.
+    pub standard_error_kg: Option<f64>,
+    /// Why the estimate is doubtful, naming the channels.
+    pub flag: Option<String>,
+}
+
+/// Where a payload's mass came from in a run, and its lifts.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
+pub struct PayloadSummary {
+    pub payload: String,
+    pub rated_mass_kg: f64,
+    /// `estimated`, `load_cell` or `file`.
+    pub source: String,
+    /// The load-cell channel, or why the file's mass was used.
+    pub detail: String,
+    pub lifts: Vec<LiftSummary>,
 }
 
 /// Stress and damage of one hot spot.
@@ -48,6 +85,14 @@ pub struct RunSummary {
     pub drive_modes: Vec<(String, String)>,
     pub sensors: Vec<SensorSummary>,
     pub hot_spots: Vec<HotSpotSummary>,
+    /// Payload per lift.
+    #[serde(default)]
+    pub payloads: Vec<PayloadSummary>,
+    /// Every sensor follows the model to within its noise; when false the
+    /// run's stresses and life come from a model that does not describe
+    /// this machine.
+    #[serde(default = "yes")]
+    pub follows_machine: bool,
 }
 
 impl RunSummary {
@@ -97,9 +142,38 @@ impl RunSummary {
                     rms_error: f.rms_error,
                     max_error: f.max_error,
                     samples: f.samples,
+                    noise_sd: f.noise_sd,
+                    follows: f.follows,
                 })
                 .collect(),
             hot_spots,
+            payloads: output.payloads.iter().map(payload_summary).collect(),
+            follows_machine: output.sensors.iter().all(|f| f.follows),
         })
+    }
+}
+
+fn payload_summary(p: &PayloadReport) -> PayloadSummary {
+    let (source, detail) = match &p.source {
+        PayloadSource::Estimated => ("estimated", String::new()),
+        PayloadSource::LoadCell { channel } => ("load_cell", channel.clone()),
+        PayloadSource::File { reason } => ("file", reason.clone()),
+    };
+    PayloadSummary {
+        payload: p.payload.clone(),
+        rated_mass_kg: p.rated_mass_kg,
+        source: source.into(),
+        detail,
+        lifts: p
+            .lifts
+            .iter()
+            .map(|l| LiftSummary {
+                pick_up_s: l.pick_up_s,
+                set_down_s: l.set_down_s,
+                mass_kg: l.mass_kg,
+                standard_error_kg: l.standard_error_kg,
+                flag: l.flag.clone(),
+            })
+            .collect(),
     }
 }

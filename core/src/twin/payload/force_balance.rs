@@ -1,0 +1,284 @@
+//! The force balance that payload estimation reads: at each measured
+//! configuration, the hydraulic force every cylinder needs to hold the
+//! machine without payload, `F0`, and per kg of payload, `G`, against the
+//! force its measured chamber pressures give, `F = A_A p_A - A_B p_B`.
+//!
+//! The machine's structure is solved statically with every cylinder as a
+//! length-controlled rod (seed 000 ch. 2.3.3) whose length follows the
+//! measured stroke, 100 times stiffer than the cylinder's hydraulic
+//! stiffness `k_h = B (A_A^2 / V_A + A_B^2 / V_B)` so that the solved
+//! configuration is the measured one to within `F / (100 k_h)` (tens of
+//! micrometres). The rod's compression is the hydraulic force the
+//! structure needs. Two sweeps along the samples, with the payload's mass
+//! at zero and at its rated value, give `F0` and `G = (F_rated - F0) / m_r`:
+//! `F` is affine in the payload's mass for a given configuration to within
+//! the structure's geometric nonlinearity (its deflection over the
+//! levers, about 1e-3 of `G`). The hydraulics, friction and inertia are
+//! left out: friction and the dynamic forces of starting and stopping are
+//! what the least squares over a lift averages (see `segments`).
+//!
+//! Samples are block means of the duty cycle over [`BLOCK_S`] (noise falls
+//! with the square root of the samples in a block); a block where a
+//! needed channel has no valid sample is left out.
+
+use crate::machine::structure::StructuralElementSpec;
+use crate::machine::{InputSpec, Machine, MachineDescription, MachinePayload};
+use crate::model::{Interpolation, Signal};
+use crate::solve::{NewtonOptions, State, StaticOptions, solve_static};
+use crate::units::Unit;
+
+use super::super::duty_cycle::DutyCycle;
+use super::PayloadError;
+use super::segments::ForceSample;
+
+/// Length of the blocks the samples are averaged over, s.
+pub const BLOCK_S: f64 = 0.02;
+
+/// How much stiffer than its hydraulic stiffness a cylinder's rod is.
+const ROD_STIFFENING: f64 = 100.0;
+
+/// What the force balance needs of one cylinder.
+#[derive(Clone, Debug, PartialEq)]
+pub(super) struct CylinderChannels {
+    /// Cylinder id.
+    pub id: String,
+    /// Piston and annulus areas, m^2.
+    pub area_a: f64,
+    /// Annulus area, m^2.
+    pub area_b: f64,
+    /// Reference stroke (in the reference geometry), m.
+    pub reference_stroke: f64,
+    /// Channels of the A and B chamber pressures and of the stroke.
+    pub channels: [String; 3],
+    /// Hydraulic stiffness at the reference stroke, N/m.
+    pub hydraulic_stiffness: f64,
+}
+
+/// The channels that measure a cylinder's chamber pressures and stroke.
+pub(super) fn cylinder_channels(machine: &Machine, duty: &DutyCycle) -> Result<Vec<CylinderChannels>, PayloadError> {
+    let d = &machine.description;
+    let bulk = d.fluid.as_ref().map_or(0.0, |f| f.bulk_modulus_mpa * 1e6);
+    let channel_of = |quantity: &str| {
+        machine
+            .sensors
+            .iter()
+            .find(|s| machine.quantities[s.quantity].name == quantity)
+            .map(|s| s.channel.clone())
+    };
+    let mut out = Vec::new();
+    for c in &d.cylinders {
+        let wanted = [
+            format!("p_{}_bar", c.chamber_a),
+            format!("p_{}_bar", c.chamber_b),
+            format!("{}_stroke_mm", c.id),
+        ];
+        let mut channels = Vec::new();
+        for q in &wanted {
+            match channel_of(q) {
+                Some(ch) if duty.channel(&ch).is_some() => channels.push(ch),
+                Some(ch) => {
+                    return Err(PayloadError::MissingChannel {
+                        cylinder: c.id.clone(),
+                        quantity: q.clone(),
+                        channel: Some(ch),
+                    });
+                }
+                None => {
+                    return Err(PayloadError::MissingChannel {
+                        cylinder: c.id.clone(),
+                        quantity: q.clone(),
+                        channel: None,
+                    });
+                }
+            }
+        }
+        let area_a = std::f64::consts::FRAC_PI_4 * (c.piston_diameter_mm * 1e-3).powi(2);
+        let area_b = area_a - std::f64::consts::FRAC_PI_4 * (c.rod_diameter_mm * 1e-3).powi(2);
+        let stroke = c.stroke_mm * 1e-3;
+        let x = c.reference_stroke_mm.map_or(0.5 * stroke, |s| s * 1e-3);
+        let volume_a = Unit::Litre.to_si(c.dead_volume_a_l) + area_a * x;
+        let volume_b = Unit::Litre.to_si(c.dead_volume_b_l) + area_b * (stroke - x);
+        out.push(CylinderChannels {
+            id: c.id.clone(),
+            area_a,
+            area_b,
+            reference_stroke: x,
+            channels: channels.try_into().unwrap_or_else(|_| unreachable!("three channels")),
+            hydraulic_stiffness: bulk * (area_a * area_a / volume_a + area_b * area_b / volume_b),
+        });
+    }
+    if out.is_empty() {
+        return Err(PayloadError::NoCylinder);
+    }
+    Ok(out)
+}
+
+/// Block means of the needed channels (SI): times and, per block, the
+/// cylinders' `[p_A, p_B, stroke]`.
+fn blocks(duty: &DutyCycle, cylinders: &[CylinderChannels]) -> (Vec<f64>, Vec<Vec<[f64; 3]>>) {
+    let columns: Vec<[(&[f64], Unit); 3]> = cylinders
+        .iter()
+        .map(|c| {
+            c.channels.clone().map(|name| {
+                let ch = duty.channel(&name).map_or(&[][..], |x| x.values.as_slice());
+                let unit = Unit::split_suffix(&name).map_or(Unit::Pascal, |(_, u)| u);
+                (ch, unit)
+            })
+        })
+        .collect();
+    let t = &duty.time_s;
+    let (mut times, mut values) = (Vec::new(), Vec::new());
+    let mut start = 0;
+    while start < t.len() {
+        let mut end = start + 1;
+        while end < t.len() && t[end] - t[start] < BLOCK_S {
+            end += 1;
+        }
+        let mean = |col: &[f64], unit: Unit| {
+            let (sum, n) = col[start..end]
+                .iter()
+                .filter(|x| x.is_finite())
+                .fold((0.0, 0usize), |(s, n), x| (s + unit.to_si(*x), n + 1));
+            (n > 0).then(|| sum / n as f64)
+        };
+        let row: Option<Vec<[f64; 3]>> = columns
+            .iter()
+            .map(|c| Some([mean(c[0].0, c[0].1)?, mean(c[1].0, c[1].1)?, mean(c[2].0, c[2].1)?]))
+            .collect();
+        if let Some(row) = row {
+            times.push(t[start..end].iter().sum::<f64>() / (end - start) as f64);
+            values.push(row);
+        }
+        start = end;
+    }
+    (times, values)
+}
+
+/// The structure alone with every cylinder a stiff rod whose unstressed
+/// length follows the input `<cylinder>.stroke` (extension from the
+/// reference stroke, m), and only `payload` among the payloads.
+fn rod_description(d: &MachineDescription, cylinders: &[CylinderChannels]) -> MachineDescription {
+    let mut s = d.clone();
+    s.hydraulics = Default::default();
+    s.cylinders.clear();
+    s.limit_switches.clear();
+    s.sensors.clear();
+    s.hot_spots.clear();
+    let position = |id: &str| {
+        d.structure
+            .nodes
+            .iter()
+            .find(|n| n.id == id)
+            .map(|n| nalgebra::Vector3::from(n.position_m))
+    };
+    for (c, spec) in cylinders.iter().zip(&d.cylinders) {
+        let length = match (position(&spec.cap_node), position(&spec.rod_node)) {
+            (Some(a), Some(b)) => (b - a).norm(),
+            _ => 1.0,
+        };
+        s.inputs.push(InputSpec {
+            id: format!("{}.stroke", c.id),
+            unit: "m".into(),
+            channel: None,
+            scenario: None,
+        });
+        s.structure.elements.push(StructuralElementSpec::Rod {
+            id: c.id.clone(),
+            nodes: [spec.cap_node.clone(), spec.rod_node.clone()],
+            ea_n: ROD_STIFFENING * c.hydraulic_stiffness * length,
+            mass_kg: 0.0,
+            extension: Some(format!("{}.stroke", c.id)),
+        });
+    }
+    s
+}
+
+/// The force balance of `payload` at every block of the duty cycle.
+pub(super) fn force_samples(
+    machine: &Machine,
+    duty: &DutyCycle,
+    payload: &MachinePayload,
+    cylinders: &[CylinderChannels],
+) -> Result<Vec<ForceSample>, PayloadError> {
+    let (times, values) = blocks(duty, cylinders);
+    if times.len() < 3 {
+        return Err(PayloadError::TooFewSamples { samples: times.len() });
+    }
+    let mut rods = Machine::build(rod_description(&machine.description, cylinders))
+        .map_err(|e| PayloadError::Model(e.to_string()))?;
+    for (k, c) in cylinders.iter().enumerate() {
+        let extension: Vec<f64> = values.iter().map(|row| row[k][2] - c.reference_stroke).collect();
+        let id = rods
+            .model
+            .signals
+            .find(&format!("{}.stroke", c.id))
+            .ok_or_else(|| PayloadError::Model(format!("stroke input of {} missing", c.id)))?;
+        let signal = Signal::table(times.clone(), extension, Interpolation::Linear)
+            .map_err(|e| PayloadError::Model(e.to_string()))?;
+        rods.model.signals.set(id, signal);
+    }
+    let mass_signal = rods
+        .payloads
+        .iter()
+        .find(|p| p.id == payload.id)
+        .map(|p| p.mass_signal)
+        .ok_or_else(|| PayloadError::Model(format!("payload {} missing", payload.id)))?;
+    for other in rods.payloads.clone().iter().filter(|p| p.id != payload.id) {
+        // other payloads keep what the machine's own signals give them
+        let s = machine.model.signals.get(other.mass_signal).clone();
+        rods.model.signals.set(other.mass_signal, s);
+    }
+    let elements: Vec<usize> = cylinders
+        .iter()
+        .map(|c| {
+            rods.model
+                .element_index(&c.id)
+                .ok_or_else(|| PayloadError::Model(format!("rod of {} missing", c.id)))
+        })
+        .collect::<Result<_, _>>()?;
+    let options = StaticOptions {
+        newton: NewtonOptions {
+            max_iterations: 50,
+            modified: false,
+            line_search: false,
+            ..NewtonOptions::default()
+        },
+        ..StaticOptions::default()
+    };
+    let mut sweep = |mass: f64| -> Result<Vec<Vec<f64>>, PayloadError> {
+        rods.model.signals.set(mass_signal, Signal::constant(mass));
+        let start = State::at_rest(times[0], rods.initial.u.clone());
+        let mut forces = Vec::with_capacity(times.len());
+        solve_static(&rods.model, &start, &times, &options, |s| {
+            forces.push(
+                elements
+                    .iter()
+                    .map(|&e| -rods.model.element_outputs(e, s.t, &s.u, &s.v, &s.a)[0])
+                    .collect(),
+            );
+        })
+        .map_err(|e| PayloadError::Statics(e.to_string()))?;
+        Ok(forces)
+    };
+    let empty = sweep(0.0)?;
+    let rated = sweep(payload.rated_mass_kg)?;
+    Ok(times
+        .iter()
+        .enumerate()
+        .map(|(i, &t)| {
+            let measured = cylinders
+                .iter()
+                .enumerate()
+                .map(|(k, c)| c.area_a * values[i][k][0] - c.area_b * values[i][k][1]);
+            ForceSample {
+                t,
+                excess_n: measured.zip(&empty[i]).map(|(f, f0)| f - f0).collect(),
+                per_kg: rated[i]
+                    .iter()
+                    .zip(&empty[i])
+                    .map(|(f1, f0)| (f1 - f0) / payload.rated_mass_kg)
+                    .collect(),
+            }
+        })
+        .collect())
+}
