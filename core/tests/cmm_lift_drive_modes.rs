@@ -9,8 +9,14 @@ use std::sync::OnceLock;
 use hydrotwin_core::machine::{InputSpec, Machine, MachineDescription, builtin};
 use hydrotwin_core::twin::{Channel, DriveMode, DutyCycle, RunOptions, RunOutput, run};
 
+/// The built-in with its cassette at the file's rated mass: the recorded
+/// duty cycle below is the model's own output at that mass, so estimating
+/// the cassette from it (accurate to friction and dynamics, ~0.2 %) would
+/// only blur what these tests compare.
 fn cmm_lift() -> Machine {
-    builtin::find("cmm-lift").unwrap().build().unwrap()
+    let mut m = builtin::find("cmm-lift").unwrap().build().unwrap();
+    m.payloads[0].estimate = false;
+    m
 }
 
 /// The valve-driven scenario run.
@@ -102,6 +108,7 @@ fn pressure_driven_stroke_follows_the_recorded_pressures() {
             .pressure_input = Some(input.into());
     }
     let mut m = Machine::build(d).unwrap();
+    m.payloads[0].estimate = false;
     let options = RunOptions {
         t_end_s: Some(0.5),
         ..RunOptions::default()

@@ -102,7 +102,10 @@ fn cmm_lift_transfer_work_lifts_the_cassette() {
     let rise = (uy[uy.len() - 1] - uy[0]) * 1e-3;
     let hanger = 7850.0 * (0.2 * 0.3 - 0.18 * 0.28) * 0.3f64.hypot(0.1);
     let lift = (9000.0 + 0.5 * hanger) * 9.81 * rise;
-    let cassette = b.of_element("gravity.cassette", EnergyTerm::PotentialEnergy);
+    // the cassette node's weight: the payload element (the cassette) and
+    // the gravity element of the node (half of the hanger beam)
+    let cassette = b.of_element("cassette", EnergyTerm::PotentialEnergy)
+        + b.of_element("gravity.cassette", EnergyTerm::PotentialEnergy);
     assert!((cassette / lift - 1.0).abs() < 1e-9, "{cassette} J vs {lift} J");
     let chambers = b.of_element("lift-cylinder", EnergyTerm::CompressionPower);
     let share = chambers / b.potential_j;

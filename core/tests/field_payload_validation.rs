@@ -11,55 +11,15 @@
 //! stress mean within 2 %, range within 10 %, damage within 25 %.
 
 use hydrotwin_core::fatigue::{DamageModel, FatigueAccumulator, catalogue};
-use hydrotwin_core::machine::payload::{LiftSpec, PayloadMassSpec};
-use hydrotwin_core::machine::{InputSpec, Machine, MachineDescription, ScenarioSpec, builtin};
+use hydrotwin_core::machine::builtin;
 use hydrotwin_core::twin::payload::PayloadSource;
-use hydrotwin_core::twin::{RunOptions, RunOutput, SensorModel, field_telemetry, run};
+use hydrotwin_core::twin::{FieldRecipe, RunOptions, RunOutput, run};
 
-/// One lift cycle of the cmm-lift valve (fraction of full opening) from
-/// `t0`: closed while the cassette is picked up (t0 .. t0 + 0.5 s), lift
-/// at full opening 1.0-2.0 s, hold, lower at 30 % 2.6-3.6 s, closed again
-/// for the set-down at t0 + 4.5 s.
-fn lift_cycle(t0: f64) -> (Vec<f64>, Vec<f64>) {
-    let t = [1.0, 1.1, 2.0, 2.1, 2.6, 2.7, 3.6, 3.7].map(|x| t0 + x);
-    (t.to_vec(), vec![0.0, 1.0, 1.0, 0.0, 0.0, -0.3, -0.3, 0.0])
-}
-
-struct Case {
-    /// Truth lifts: (pick-up start, set-down start, mass kg).
-    lifts: Vec<(f64, f64, f64)>,
-    sensors: SensorModel,
-}
-
-const CYCLE_S: f64 = 6.0;
-
-fn truth_description(case: &Case) -> MachineDescription {
-    let mut d = builtin::find("cmm-lift").unwrap().build().unwrap().description;
-    let (mut t, mut y) = (vec![0.0], vec![0.0]);
-    for k in 0..case.lifts.len() {
-        let (tc, yc) = lift_cycle(k as f64 * CYCLE_S);
-        t.extend(tc);
-        y.extend(yc);
-    }
-    let valve: &mut InputSpec = d.inputs.iter_mut().find(|i| i.id == "valve_command").unwrap();
-    valve.scenario = Some(ScenarioSpec::Table {
-        time_s: t,
-        values: y,
-        interpolation: hydrotwin_core::machine::InterpolationSpec::Linear,
-    });
-    d.payloads[0].mass = PayloadMassSpec::Lifts {
-        lifts: case
-            .lifts
-            .iter()
-            .map(|&(p, s, m)| LiftSpec {
-                pick_up_s: Some(p),
-                set_down_s: Some(s),
-                mass_kg: m,
-            })
-            .collect(),
-    };
-    d.simulation.t_end_s = Some(case.lifts.len() as f64 * CYCLE_S);
-    d
+/// The recipe file of that name in tests/field/.
+fn recipe(name: &str) -> FieldRecipe {
+    let path = format!("{}/../tests/field/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    FieldRecipe::parse(&text).unwrap_or_else(|e| panic!("{path}: {e}"))
 }
 
 /// Mean, range and damage of a stress series (Pa) on the hot spot's curve.
@@ -74,35 +34,64 @@ fn stress_figures(stress_pa: &[f64], curve: &str) -> (f64, f64, f64) {
     (mean, hi - lo, acc.report().unwrap().damage())
 }
 
-/// Truth run, its telemetry, and the twin's run on it.
-fn run_case(case: &Case) -> (RunOutput, RunOutput) {
-    let mut truth = Machine::build(truth_description(case)).unwrap();
-    let options = RunOptions {
-        output_interval_s: Some((1.0 / case.sensors.rate_hz).min(0.01)),
-        ..RunOptions::default()
-    };
-    let truth_out = run(&mut truth, None, &options, &mut |_| {}).unwrap();
-    let telemetry = field_telemetry(&truth, &truth_out, &case.sensors, &[]);
-    let mut twin = builtin::find("cmm-lift").unwrap().build().unwrap();
-    let twin_out = run(&mut twin, Some(&telemetry), &RunOptions::default(), &mut |_| {}).unwrap();
-    (truth_out, twin_out)
+/// Truth run, and the twin's run on the truth's telemetry; with
+/// `estimate` false the twin keeps its file's rated payload.
+fn run_case(recipe: &FieldRecipe, estimate: bool) -> (RunOutput, RunOutput) {
+    let nominal = builtin::find(&recipe.machine).unwrap().build().unwrap();
+    let field = recipe.make(&nominal.description).unwrap();
+    let mut twin = nominal;
+    twin.payloads[0].estimate = estimate;
+    let twin_out = run(&mut twin, Some(&field.telemetry), &RunOptions::default(), &mut |_| {}).unwrap();
+    (field.output, twin_out)
 }
 
-fn check(case: &Case) {
-    let (truth, twin) = run_case(case);
+/// Mean, range and damage of every hot spot, truth resampled at the twin's times.
+fn figures(truth: &RunOutput, twin: &RunOutput) -> Vec<(String, [f64; 3], [f64; 3])> {
+    truth
+        .hot_spots
+        .iter()
+        .zip(&twin.hot_spots)
+        .map(|(h_truth, h_twin)| {
+            let at_twin_times: Vec<f64> = twin
+                .time_s
+                .iter()
+                .map(|&t| {
+                    let k = truth
+                        .time_s
+                        .partition_point(|&x| x <= t)
+                        .clamp(1, truth.time_s.len() - 1);
+                    let (t0, t1) = (truth.time_s[k - 1], truth.time_s[k]);
+                    let w = ((t - t0) / (t1 - t0)).clamp(0.0, 1.0);
+                    h_truth.stress_pa[k - 1] * (1.0 - w) + h_truth.stress_pa[k] * w
+                })
+                .collect();
+            let (a, b, c) = stress_figures(&at_twin_times, &h_truth.curve);
+            let (x, y, z) = stress_figures(&h_twin.stress_pa, &h_twin.curve);
+            (h_twin.name.clone(), [x, y, z], [a, b, c])
+        })
+        .collect()
+}
+
+fn check(name: &str) {
+    let recipe = recipe(name);
+    let (truth, twin) = run_case(&recipe, true);
     let rated = 9000.0;
     // payload per lift
     let report = &twin.payloads[0];
     assert_eq!(report.source, PayloadSource::Estimated, "{report:?}");
-    let carried: Vec<_> = case.lifts.iter().filter(|l| l.2 > 0.03 * rated).collect();
+    let carried: Vec<_> = recipe.truth.lifts.iter().filter(|l| l.mass_kg > 0.03 * rated).collect();
     assert_eq!(report.lifts.len(), carried.len(), "lifts found: {:?}", report.lifts);
     for (lift, truth_lift) in report.lifts.iter().zip(&carried) {
-        let (p, s, m) = **truth_lift;
+        let (p, s, m) = (
+            truth_lift.pick_up_s.unwrap(),
+            truth_lift.set_down_s.unwrap(),
+            truth_lift.mass_kg,
+        );
         let dm = (lift.mass_kg - m).abs();
         eprintln!(
-            "lift {p}-{s} s, {m} kg: estimated {:?}-{:?} s, {:.1} +- {:.1} kg (error {:.2} % of rated)",
-            lift.pick_up_s,
-            lift.set_down_s,
+            "{name}: lift {p}-{s} s, {m} kg: estimated {:.3}-{:.3} s, {:.1} +- {:.1} kg (error {:.2} % of rated)",
+            lift.pick_up_s.unwrap_or(f64::NAN),
+            lift.set_down_s.unwrap_or(f64::NAN),
             lift.mass_kg,
             lift.standard_error_kg.unwrap_or(f64::NAN),
             100.0 * dm / rated
@@ -120,25 +109,9 @@ fn check(case: &Case) {
         );
     }
     // what a user reads: stresses and damage per hot spot, over the common times
-    for (h_truth, h_twin) in truth.hot_spots.iter().zip(&twin.hot_spots) {
-        let at_twin_times: Vec<f64> = twin
-            .time_s
-            .iter()
-            .map(|&t| {
-                let k = truth
-                    .time_s
-                    .partition_point(|&x| x <= t)
-                    .clamp(1, truth.time_s.len() - 1);
-                let (t0, t1) = (truth.time_s[k - 1], truth.time_s[k]);
-                let w = ((t - t0) / (t1 - t0)).clamp(0.0, 1.0);
-                h_truth.stress_pa[k - 1] * (1.0 - w) + h_truth.stress_pa[k] * w
-            })
-            .collect();
-        let (mean_t, range_t, damage_t) = stress_figures(&at_twin_times, &h_truth.curve);
-        let (mean, range, damage) = stress_figures(&h_twin.stress_pa, &h_twin.curve);
+    for (hot_spot, [mean, range, damage], [mean_t, range_t, damage_t]) in figures(&truth, &twin) {
         eprintln!(
-            "{}: mean {:.3} / {:.3} MPa, range {:.3} / {:.3} MPa, damage {:.3e} / {:.3e} (twin / truth)",
-            h_twin.name,
+            "{name}: {hot_spot}: mean {:.3} / {:.3} MPa, range {:.3} / {:.3} MPa, damage {:.3e} / {:.3e} (twin / truth)",
             mean * 1e-6,
             mean_t * 1e-6,
             range * 1e-6,
@@ -146,9 +119,9 @@ fn check(case: &Case) {
             damage,
             damage_t
         );
-        assert!((mean - mean_t).abs() <= 0.02 * mean_t.abs(), "{}: mean", h_twin.name);
-        assert!((range - range_t).abs() <= 0.10 * range_t, "{}: range", h_twin.name);
-        assert!((damage - damage_t).abs() <= 0.25 * damage_t, "{}: damage", h_twin.name);
+        assert!((mean - mean_t).abs() <= 0.02 * mean_t.abs(), "{hot_spot}: mean");
+        assert!((range - range_t).abs() <= 0.10 * range_t, "{hot_spot}: range");
+        assert!((damage - damage_t).abs() <= 0.25 * damage_t, "{hot_spot}: damage");
     }
 }
 
@@ -156,8 +129,31 @@ fn check(case: &Case) {
 /// cassette at 100 Hz with 0.5 bar and 0.05 mm of noise.
 #[test]
 fn cmm_lift_payloads_from_0_to_120_percent_at_100_hz() {
-    check(&Case {
-        lifts: vec![(0.3, 4.5, 3600.0), (6.3, 10.5, 10800.0), (12.3, 16.5, 0.0)],
-        sensors: SensorModel::default(),
-    });
+    check("cmm-lift-payloads-100hz");
+}
+
+/// 80 % and 10 % at 50 Hz with jittered times, dropped samples and an offset.
+#[test]
+fn cmm_lift_payloads_at_50_hz_with_dropouts_jitter_and_offset() {
+    check("cmm-lift-payloads-50hz-dropouts");
+}
+
+/// A full cassette logged at 1000 Hz.
+#[test]
+fn cmm_lift_full_payload_at_1000_hz() {
+    check("cmm-lift-payloads-1000hz");
+}
+
+/// The same telemetry through the nominal file without estimation (the
+/// rated cassette throughout, the twin before this issue): its stresses
+/// miss the truth by far more than the targets, so the targets above are
+/// met by the estimation, not by a forgiving tolerance.
+#[test]
+fn the_nominal_payload_misses_the_truth() {
+    let (truth, twin) = run_case(&recipe("cmm-lift-payloads-100hz"), false);
+    let worst_mean = figures(&truth, &twin)
+        .iter()
+        .map(|(_, [mean, _, _], [mean_t, _, _])| (mean - mean_t).abs() / mean_t.abs())
+        .fold(0.0, f64::max);
+    assert!(worst_mean > 0.2, "nominal payload: worst mean error only {worst_mean}");
 }

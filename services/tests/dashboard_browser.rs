@@ -153,6 +153,16 @@ fn demo_data() -> MemoryDashboardData {
                 model,
             }],
         }),
+        lifts: (0..6)
+            .map(|d| LiftPoint {
+                time_unix_s: 1_736_899_200.0 + d as f64 * 30.0 * 86_400.0,
+                mass_kg: 4000.0 + 900.0 * d as f64,
+                standard_error_kg: Some(15.0),
+                source: "estimated".into(),
+            })
+            .collect(),
+        rated_payload_kg: Some(9000.0),
+        unfollowed_sensors: Vec::new(),
     };
     let run_view = RunView {
         tenant: tenant.clone(),
@@ -177,6 +187,8 @@ fn demo_data() -> MemoryDashboardData {
             rms_error: 2.1,
             max_error: 6.3,
             samples: 600,
+            noise_sd: 0.5,
+            follows: true,
         }],
         hot_spots: vec![HotSpotRunRow {
             name: "lift-arm lug".into(),
@@ -184,6 +196,7 @@ fn demo_data() -> MemoryDashboardData {
             min_stress_mpa: 3.0,
             damage: 1.2e-6,
         }],
+        payloads: Vec::new(),
     };
     MemoryDashboardData {
         tenants: vec![MemoryTenant {

@@ -2,6 +2,7 @@
 
 mod damage;
 mod equilibrium;
+mod field_telemetry;
 mod input;
 mod keys;
 mod machine_arg;
@@ -16,6 +17,7 @@ mod statics;
 use clap::{Parser, Subcommand, ValueEnum};
 
 pub use damage::DamageArgs;
+pub use field_telemetry::FieldTelemetryArgs;
 pub use keys::KeysCommand;
 pub use machines::MachineCommand;
 pub use modes::ModesArgs;
@@ -44,6 +46,8 @@ pub enum Command {
     Statics(StaticsArgs),
     /// Natural frequencies and damping ratios of a machine linearised at equilibrium (JSON).
     Modes(ModesArgs),
+    /// Run a truth variant of a machine (a recipe) and write the telemetry its logger records.
+    FieldTelemetry(FieldTelemetryArgs),
     /// List the built-in machines.
     Machines,
     /// Show a built-in machine's file, or the schema of machine files.
@@ -71,6 +75,7 @@ pub fn run(cli: Cli) -> anyhow::Result<String> {
         Command::Simulate(args) => simulate::run(&args),
         Command::Statics(args) => statics::run(&args),
         Command::Modes(args) => modes::run(&args),
+        Command::FieldTelemetry(args) => field_telemetry::run(&args),
         Command::Machines => Ok(machines::list()),
         Command::Machine(command) => machines::run(&command),
         Command::Keys(command) => keys::run(&command),

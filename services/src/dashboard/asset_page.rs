@@ -1,4 +1,5 @@
-//! The asset page: life per hot spot, damage over time, and of the last run
+//! The asset page: a warning when the twin does not follow the machine,
+//! life per hot spot, damage over time, payload per lift, and of the last run
 //! the hot-spot stress series, the rainflow range histogram and the
 //! model-vs-measured pressures and strokes.
 
@@ -6,7 +7,7 @@ use super::chart_frame::{Axis, TickFormat};
 use super::damage_chart::damage_chart;
 use super::escape::{encode_path_segment, escape_html};
 use super::histogram_chart::{Bar, Histogram};
-use super::line_chart::{ChartSeries, LineChart, LineStyle, Shape};
+use super::line_chart::{ChartSeries, LineChart, LineStyle, ReferenceLine, Shape};
 use super::number_format::{MISSING, fixed, hours, percent};
 use super::page_layout::{cell, meter, page, status_badge};
 use super::view_model::{AssetView, DecimatedSeries, LastRunView, RangeHistogram, SensorComparison};
@@ -22,9 +23,18 @@ pub fn asset_page(view: &AssetView) -> String {
         prior = percent(Some(view.prior_damage)),
         allowed = percent(Some(view.allowed_damage)),
     );
+    if !view.unfollowed_sensors.is_empty() {
+        body.push_str(&format!(
+            r#"<p class="notice error"><strong>The twin does not follow this machine:</strong> in the last run the model is off by more than the noise of {}. The life figures below come from a model that does not describe this machine; calibrate it before relying on them.</p>"#,
+            escape_html(&view.unfollowed_sensors.join(", "))
+        ));
+    }
     body.push_str(&life_table(view));
     body.push_str(r#"<div class="charts">"#);
     body.push_str(&damage_chart(&view.damage_history, Some(view.allowed_damage)));
+    if view.rated_payload_kg.is_some() {
+        body.push_str(&lift_chart(view));
+    }
     body.push_str("</div>");
     match &view.last_run {
         Some(run) => body.push_str(&last_run_section(run)),
@@ -179,6 +189,50 @@ fn comparison_chart(comparison: &SensorComparison) -> String {
         ],
         references: Vec::new(),
         y_from_zero: false,
+    }
+    .render()
+}
+
+/// Payload per lift over time, against the rated payload.
+fn lift_chart(view: &AssetView) -> String {
+    let x: Vec<f64> = view.lifts.iter().map(|l| l.time_unix_s).collect();
+    let y: Vec<f64> = view.lifts.iter().map(|l| l.mass_kg).collect();
+    let lower: Vec<f64> = view
+        .lifts
+        .iter()
+        .map(|l| l.mass_kg - 2.0 * l.standard_error_kg.unwrap_or(0.0))
+        .collect();
+    let upper: Vec<f64> = view
+        .lifts
+        .iter()
+        .map(|l| l.mass_kg + 2.0 * l.standard_error_kg.unwrap_or(0.0))
+        .collect();
+    LineChart {
+        title: "Payload per lift",
+        x_axis: Axis {
+            label: "picked up",
+            unit: "date",
+            ticks: TickFormat::Date,
+        },
+        y_axis: Axis {
+            label: "payload",
+            unit: "kg",
+            ticks: TickFormat::Number,
+        },
+        series: vec![ChartSeries {
+            name: "payload (band: 2 standard errors)",
+            x: &x,
+            y: &y,
+            band: Some((&lower, &upper)),
+            style: LineStyle::Solid,
+            shape: Shape::Linear,
+        }],
+        references: view
+            .rated_payload_kg
+            .map(|r| ReferenceLine { name: "rated", y: r })
+            .into_iter()
+            .collect(),
+        y_from_zero: true,
     }
     .render()
 }

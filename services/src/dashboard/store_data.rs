@@ -14,8 +14,8 @@ use super::calendar::timestamp_of_unix_ms;
 use super::data_source::{DashboardData, DataSourceError};
 use super::view_model::{
     AssetView, DamageHistory, DamagePoint, DecimatedSeries, DriveModeRow, FleetRow, FleetView, HotSpotLife,
-    HotSpotRunRow, LastRunView, RangeBin, RangeHistogram, RunLink, RunStatus, RunView, SensorComparison, SensorFitRow,
-    Tenant,
+    HotSpotRunRow, LastRunView, LiftPoint, RangeBin, RangeHistogram, RunLink, RunStatus, RunView, SensorComparison,
+    SensorFitRow, Tenant,
 };
 use crate::api::{cycles_of, range_histogram, today};
 use crate::jobs::{self, RunSummary};
@@ -256,7 +256,10 @@ impl DashboardData for StoreDashboardData {
             })
             .collect();
         let mut damage_history: Vec<DamageHistory> = Vec::new();
-        for p in self.store.damage_history(&asset.id).await.map_err(failed)? {
+        let history = self.store.damage_history(&asset.id).await.map_err(failed)?;
+        let run_start: std::collections::HashMap<&str, f64> =
+            history.iter().map(|p| (p.run_id.as_str(), p.start_s)).collect();
+        for p in &history {
             let point = DamagePoint {
                 time_unix_s: p.start_s + p.operating_hours * 3600.0,
                 damage: prior + p.damage,
@@ -281,6 +284,19 @@ impl DashboardData for StoreDashboardData {
             }
         }
         let runs = self.store.runs_of_asset(&tenant.id, &asset.id).await.map_err(failed)?;
+        let (lifts, rated_payload_kg) = lift_points(&runs, &run_start);
+        let unfollowed_sensors = runs
+            .iter()
+            .find(|r| r.status == store::RunStatus::Done)
+            .and_then(summary_of)
+            .map(|s| {
+                s.sensors
+                    .iter()
+                    .filter(|f| !f.follows)
+                    .map(|f| f.sensor.clone())
+                    .collect()
+            })
+            .unwrap_or_default();
         let last_run = match runs.iter().find(|r| r.status == store::RunStatus::Done) {
             Some(run) => {
                 let worst = worst_hot_spot(&lives).map(|w| w.hot_spot.as_str());
@@ -300,6 +316,9 @@ impl DashboardData for StoreDashboardData {
             hot_spots,
             damage_history,
             last_run,
+            lifts,
+            rated_payload_kg,
+            unfollowed_sensors,
         }))
     }
 
@@ -360,6 +379,8 @@ impl DashboardData for StoreDashboardData {
                             rms_error: f.rms_error,
                             max_error: f.max_error,
                             samples: f.samples,
+                            noise_sd: f.noise_sd,
+                            follows: f.follows,
                         })
                         .collect()
                 })
@@ -377,6 +398,32 @@ impl DashboardData for StoreDashboardData {
                         .collect()
                 })
                 .unwrap_or_default(),
+            payloads: summary.map(|s| s.payloads.clone()).unwrap_or_default(),
         }))
     }
+}
+
+/// The lifts of every finished run with a known start, in time order, and
+/// the largest rated payload among them.
+fn lift_points(runs: &[Run], run_start: &std::collections::HashMap<&str, f64>) -> (Vec<LiftPoint>, Option<f64>) {
+    let mut points = Vec::new();
+    let mut rated: Option<f64> = None;
+    for run in runs.iter().filter(|r| r.status == store::RunStatus::Done) {
+        let (Some(summary), Some(&start)) = (summary_of(run), run_start.get(run.id.as_str())) else {
+            continue;
+        };
+        for p in &summary.payloads {
+            rated = Some(rated.map_or(p.rated_mass_kg, |r| r.max(p.rated_mass_kg)));
+            for lift in &p.lifts {
+                points.push(LiftPoint {
+                    time_unix_s: start + lift.pick_up_s.unwrap_or(0.0).max(0.0),
+                    mass_kg: lift.mass_kg,
+                    standard_error_kg: lift.standard_error_kg,
+                    source: p.source.clone(),
+                });
+            }
+        }
+    }
+    points.sort_by(|a, b| a.time_unix_s.total_cmp(&b.time_unix_s));
+    (points, rated)
 }

@@ -5,6 +5,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::jobs::PayloadSummary;
+
 /// The tenant whose dashboard is shown (the owner of the API key).
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Tenant {
@@ -84,6 +86,27 @@ pub struct AssetView {
     pub hot_spots: Vec<HotSpotLife>,
     pub damage_history: Vec<DamageHistory>,
     pub last_run: Option<LastRunView>,
+    /// Payload per lift over the asset's finished runs, in time order.
+    #[serde(default)]
+    pub lifts: Vec<LiftPoint>,
+    /// The rated payload of the machine, kg (none without payloads).
+    #[serde(default)]
+    pub rated_payload_kg: Option<f64>,
+    /// Sensors of the last finished run that the model does not follow
+    /// (empty: it follows the machine to within the sensors' noise).
+    #[serde(default)]
+    pub unfollowed_sensors: Vec<String>,
+}
+
+/// The payload of one lift: when it was picked up (Unix s) and its mass.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LiftPoint {
+    pub time_unix_s: f64,
+    pub mass_kg: f64,
+    /// Standard error of an estimate, kg.
+    pub standard_error_kg: Option<f64>,
+    /// `estimated`, `load_cell` or `file`.
+    pub source: String,
 }
 
 /// Fatigue life of one hot spot.
@@ -188,6 +211,9 @@ pub struct RunView {
     pub drive_modes: Vec<DriveModeRow>,
     pub fits: Vec<SensorFitRow>,
     pub hot_spots: Vec<HotSpotRunRow>,
+    /// Payload per lift of the run.
+    #[serde(default)]
+    pub payloads: Vec<PayloadSummary>,
 }
 
 /// How one input of the machine was driven during the run.
@@ -207,6 +233,16 @@ pub struct SensorFitRow {
     pub rms_error: f64,
     pub max_error: f64,
     pub samples: usize,
+    /// The channel's noise estimated from its data, in `unit`.
+    #[serde(default)]
+    pub noise_sd: f64,
+    /// The model follows the channel to within its noise.
+    #[serde(default = "yes")]
+    pub follows: bool,
+}
+
+fn yes() -> bool {
+    true
 }
 
 /// The largest stress and the damage of one hot spot in the run.

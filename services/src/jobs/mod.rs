@@ -14,5 +14,5 @@ pub use fatigue::{
     Finished, HYSTERESIS_MPA, HotSpotLife, LIFE_WINDOW_HOURS, asset_life, count_and_finish, count_run_into_asset,
 };
 pub use run_artifacts::{RunArtifacts, recording_bytes, sensor_series};
-pub use summary::{HotSpotSummary, RunSummary, SensorSummary};
+pub use summary::{HotSpotSummary, LiftSummary, PayloadSummary, RunSummary, SensorSummary};
 pub use worker::{DEFAULT_LEASE, Jobs, Metrics, RUN_BUCKETS_S};

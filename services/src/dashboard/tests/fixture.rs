@@ -2,6 +2,7 @@
 //! in every user-supplied text field to prove escaping.
 
 use crate::dashboard::view_model::*;
+use crate::jobs::{LiftSummary, PayloadSummary};
 
 /// Text that would break the page if it were not escaped.
 pub const HOSTILE: &str = r#"<img src=x onerror="alert(1)">&'"#;
@@ -128,6 +129,22 @@ pub fn asset() -> AssetView {
                 time_s,
             }],
         }),
+        lifts: vec![
+            LiftPoint {
+                time_unix_s: 1_740_000_000.0,
+                mass_kg: 3600.0,
+                standard_error_kg: Some(4.0),
+                source: "estimated".into(),
+            },
+            LiftPoint {
+                time_unix_s: 1_772_359_200.0,
+                mass_kg: 10_800.0,
+                standard_error_kg: Some(12.0),
+                source: "estimated".into(),
+            },
+        ],
+        rated_payload_kg: Some(9000.0),
+        unfollowed_sensors: vec![format!("p_lift_a {HOSTILE}")],
     }
 }
 
@@ -155,12 +172,27 @@ pub fn run() -> RunView {
             rms_error: 3.2,
             max_error: 9.8,
             samples: 6000,
+            noise_sd: 0.5,
+            follows: false,
         }],
         hot_spots: vec![HotSpotRunRow {
             name: format!("lug {HOSTILE}"),
             max_stress_mpa: 120.0,
             min_stress_mpa: 40.0,
             damage: 2.5e-7,
+        }],
+        payloads: vec![PayloadSummary {
+            payload: format!("cassette {HOSTILE}"),
+            rated_mass_kg: 9000.0,
+            source: "estimated".into(),
+            detail: String::new(),
+            lifts: vec![LiftSummary {
+                pick_up_s: Some(0.31),
+                set_down_s: Some(4.5),
+                mass_kg: 3597.6,
+                standard_error_kg: Some(3.4),
+                flag: None,
+            }],
         }],
     }
 }
