@@ -45,6 +45,9 @@ const Z: usize = 8;
 /// the piston past a stroke end (into the end-stop cushion).
 const REFERENCE_STROKE_MARGIN: f64 = 0.02;
 
+/// Scale of the bristle deflection when the static friction gives none, m.
+pub const DEFAULT_BRISTLE_SCALE: f64 = 1e-5;
+
 /// Where the cylinder sits and which unknowns it touches.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CylinderConnection {
@@ -64,7 +67,8 @@ pub struct CylinderConnection {
     pub bristle: Option<UnknownId>,
 }
 
-/// The cylinder's own unknowns as added by [`Cylinder::add_unknowns`].
+/// The cylinder's own unknowns as added by [`Cylinder::add_unknowns`]
+/// (or reported by [`Cylinder::own_unknowns`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CylinderUnknowns {
     /// `p_A`, first order, field Pressure.
@@ -271,6 +275,41 @@ impl Cylinder {
             pressure_a,
             pressure_b,
             bristle,
+        }
+    }
+
+    /// Adds the bristle deflection `{name}.z` that `friction` needs (LuGre
+    /// only; first order, field Internal). Its scale is the deflection that
+    /// carries the static friction, `F_S / k0` (the largest steady value),
+    /// or [`DEFAULT_BRISTLE_SCALE`] when that is not a positive number.
+    pub fn add_bristle_unknown(unknowns: &mut Unknowns, name: &str, friction: &Friction) -> Option<UnknownId> {
+        let Friction::LuGre(l) = friction else { return None };
+        let z_static = l.static_force / l.bristle_stiffness;
+        let scale = if z_static.is_finite() && z_static > 0.0 {
+            z_static
+        } else {
+            DEFAULT_BRISTLE_SCALE
+        };
+        Some(unknowns.add(format!("{name}.z"), Order::First, Field::Internal, scale))
+    }
+
+    /// The chamber pressure unknowns `(p_A, p_B)`.
+    pub fn chamber_pressures(&self) -> (UnknownId, UnknownId) {
+        (self.ids[PA], self.ids[PB])
+    }
+
+    /// The bristle deflection unknown `z` (LuGre friction only).
+    pub fn bristle(&self) -> Option<UnknownId> {
+        self.ids.get(Z).copied()
+    }
+
+    /// The cylinder's own unknowns (chamber pressures and bristle).
+    pub fn own_unknowns(&self) -> CylinderUnknowns {
+        let (pressure_a, pressure_b) = self.chamber_pressures();
+        CylinderUnknowns {
+            pressure_a,
+            pressure_b,
+            bristle: self.bristle(),
         }
     }
 

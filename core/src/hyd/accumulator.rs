@@ -13,7 +13,9 @@
 //! `tau` = 1 ms, so a start off the gas law or an integration error decays
 //! instead of drifting; the row keeps its own rate, as a first-order state needs).
 
-use crate::model::{Element, EnergyTerm, EvalContext, LocalContribution, LocalState, OutputSpec, UnknownId};
+use crate::model::{
+    Element, EnergyTerm, EvalContext, Field, LocalContribution, LocalState, Order, OutputSpec, UnknownId, Unknowns,
+};
 
 use super::error::{HydError, non_negative, positive};
 use super::fluid::P_ATM;
@@ -33,6 +35,23 @@ pub struct Accumulator {
 }
 
 impl Accumulator {
+    /// Adds the fluid volume `{name}.fluid_volume` (first order, field
+    /// Internal), scaled to a tenth of the shell volume `volume` (m^3, at
+    /// least 1e-9).
+    pub fn add_fluid_volume_unknown(unknowns: &mut Unknowns, name: &str, volume: f64) -> UnknownId {
+        unknowns.add(
+            format!("{name}.fluid_volume"),
+            Order::First,
+            Field::Internal,
+            0.1 * volume.max(1e-9),
+        )
+    }
+
+    /// The fluid volume unknown.
+    pub fn fluid_volume_unknown(&self) -> UnknownId {
+        self.ids[1]
+    }
+
     /// Shell gas volume `volume` (m^3), precharge (gauge, Pa), polytropic
     /// exponent `exponent` (1 isothermal .. 1.4 adiabatic).
     pub fn new(

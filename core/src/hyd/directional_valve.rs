@@ -12,7 +12,10 @@
 //!
 //! Unknowns `[p_P, p_T, p_A, p_B, x, v]`.
 
-use crate::model::{Element, EnergyTerm, EvalContext, LocalContribution, LocalState, OutputSpec, SignalId, UnknownId};
+use crate::model::{
+    Element, EnergyTerm, EvalContext, Field, LocalContribution, LocalState, Order, OutputSpec, SignalId, UnknownId,
+    Unknowns,
+};
 
 use super::error::{HydError, non_negative, positive};
 use super::orifice::{OpeningCurve, OrificeLaw};
@@ -94,6 +97,21 @@ const X: usize = 4;
 const V: usize = 5;
 
 impl DirectionalValve {
+    /// Adds the spool position `{name}.spool_x` (relative travel, scale 1)
+    /// and velocity `{name}.spool_v` (scale 10 1/s: a spool crosses its
+    /// travel in about 0.1 s), both first order, field Spool.
+    pub fn add_spool_unknowns(unknowns: &mut Unknowns, name: &str) -> [UnknownId; 2] {
+        [
+            unknowns.add(format!("{name}.spool_x"), Order::First, Field::Spool, 1.0),
+            unknowns.add(format!("{name}.spool_v"), Order::First, Field::Spool, 10.0),
+        ]
+    }
+
+    /// The spool position and velocity unknowns.
+    pub fn spool_unknowns(&self) -> [UnknownId; 2] {
+        [self.ids[4], self.ids[5]]
+    }
+
     /// A valve between ports `[p_P, p_T, p_A, p_B]` with spool unknowns
     /// `[x, v]`, driven by the relative spool command `signal`.
     pub fn new(

@@ -12,7 +12,10 @@
 //! full-open diameter), so the flow is linear in the opening area `A`:
 //! `Q = A g(dp)`, and a closing valve passes smoothly to zero flow.
 
-use crate::model::{Element, EnergyTerm, EvalContext, LocalContribution, LocalState, OutputSpec, SignalId, UnknownId};
+use crate::model::{
+    Element, EnergyTerm, EvalContext, Field, LocalContribution, LocalState, Order, OutputSpec, SignalId, UnknownId,
+    Unknowns,
+};
 
 use super::error::{HydError, non_negative, positive};
 use super::fluid::Fluid;
@@ -306,6 +309,17 @@ pub struct InertialOrifice {
 }
 
 impl InertialOrifice {
+    /// Adds the flow state `{name}.q` (first order, field Flow, scale
+    /// 1e-4 m^3/s = 6 l/min).
+    pub fn add_flow_unknown(unknowns: &mut Unknowns, name: &str) -> UnknownId {
+        unknowns.add(format!("{name}.q"), Order::First, Field::Flow, 1e-4)
+    }
+
+    /// The flow unknown.
+    pub fn flow_unknown(&self) -> UnknownId {
+        self.ids[2]
+    }
+
     /// Orifice of area `area` (m^2) and length `length` (m) between `p1` and
     /// `p2`, with flow state `q`.
     pub fn new(

@@ -13,7 +13,9 @@
 //!
 //! Unknowns `[p_P, p_T, p_A, p_B, x, v]` followed by the delay states.
 
-use crate::model::{Element, EvalContext, LocalContribution, LocalState, OutputSpec, SignalId, UnknownId};
+use crate::model::{
+    Element, EvalContext, Field, LocalContribution, LocalState, Order, OutputSpec, SignalId, UnknownId, Unknowns,
+};
 
 use super::directional_valve::{DirectionalValve, DirectionalValveParams};
 use super::error::{HydError, positive};
@@ -60,6 +62,18 @@ const V: usize = 5;
 const FIRST_DELAY_STATE: usize = 6;
 
 impl ProportionalValve {
+    /// Most Padé delay states a valve takes (order 2).
+    pub const MAX_DELAY_STATES: usize = 2;
+
+    /// Adds the `order` (at most [`Self::MAX_DELAY_STATES`]) Padé delay
+    /// states `{name}.delay_k` (first order, field Spool, scale 0.1 of the
+    /// relative command).
+    pub fn add_delay_unknowns(unknowns: &mut Unknowns, name: &str, order: usize) -> Vec<UnknownId> {
+        (0..order.min(Self::MAX_DELAY_STATES))
+            .map(|k| unknowns.add(format!("{name}.delay_{k}"), Order::First, Field::Spool, 0.1))
+            .collect()
+    }
+
     /// A valve between ports `[p_P, p_T, p_A, p_B]` with spool unknowns
     /// `[x, v]` and, for a Padé delay, its `order` state unknowns
     /// `delay_states`, driven by the relative command `signal`. The delay

@@ -11,7 +11,9 @@
 //! Unknowns `[p1, p2, x, v]`; rows: node rows (flow), `dx/dt - v`,
 //! `(m dv/dt + c v + k x - p1 As1 + p2 As2 + F_flow) / k` (spool force balance in m).
 
-use crate::model::{Element, EnergyTerm, EvalContext, LocalContribution, LocalState, OutputSpec, UnknownId};
+use crate::model::{
+    Element, EnergyTerm, EvalContext, Field, LocalContribution, LocalState, Order, OutputSpec, UnknownId, Unknowns,
+};
 
 use super::error::{HydError, non_negative, positive};
 use super::orifice::OrificeLaw;
@@ -109,6 +111,20 @@ pub struct ReliefValve {
 }
 
 impl ReliefValve {
+    /// Adds the spool lift `{name}.spool_x` (scale 1 mm) and its rate
+    /// `{name}.spool_v` (scale 0.1 m/s), both first order, field Spool.
+    pub fn add_spool_unknowns(unknowns: &mut Unknowns, name: &str) -> [UnknownId; 2] {
+        [
+            unknowns.add(format!("{name}.spool_x"), Order::First, Field::Spool, 1e-3),
+            unknowns.add(format!("{name}.spool_v"), Order::First, Field::Spool, 1e-1),
+        ]
+    }
+
+    /// The spool lift and rate unknowns.
+    pub fn spool_unknowns(&self) -> [UnknownId; 2] {
+        [self.ids[2], self.ids[3]]
+    }
+
     /// A relief valve with spool unknowns `x`, `v`.
     pub fn new(
         name: impl Into<String>,
