@@ -18,7 +18,10 @@ mod load;
 mod sensor;
 pub mod structure;
 
-pub use build::{Machine, MachineInput, PressureNode, Quantity, QuantitySource, StructuralNode};
+pub use build::{
+    BuildOptions, CylinderModel, Machine, MachineCylinder, MachineInput, PressureNode, Quantity, QuantitySource,
+    StructuralNode,
+};
 pub use description::{IntegratorSpec, MachineDescription, SimulationSpec};
 pub use fault::{Fault, Faults, MachineError};
 pub use hot_spot::HotSpotSpec;

@@ -1,0 +1,24 @@
+//! Transmission line (seed 000 ch. 2.4): the modal model follows from how
+//! its ends see their nodes; the line adds its own modal unknowns.
+
+use super::super::super::hydraulics::LineSpec;
+use super::super::context::{BuildContext, boxed};
+use super::Ports;
+use crate::hyd::{Fluid, LineEnd, LineParams, TransmissionLine};
+
+impl LineSpec {
+    pub(super) fn build(&self, ctx: &mut BuildContext, location: &str, ports: &Ports, fluid: &Fluid) {
+        let params = LineParams {
+            length: self.length_m,
+            radius: 0.5e-3 * self.inner_diameter_mm,
+            modes: self.modes,
+            window: self.window,
+        };
+        let end = |k: usize| {
+            let (node, kind) = ports.node(k);
+            LineEnd { node, kind }
+        };
+        let line = TransmissionLine::new(self.id.clone(), &mut ctx.model.unknowns, params, fluid, end(0), end(1));
+        ctx.add(location, boxed(line));
+    }
+}
