@@ -18,11 +18,11 @@
 //! Without cylinders the initial state is the static equilibrium of the
 //! whole machine.
 
-use crate::machine::structure::StructuralElementSpec;
-use crate::machine::{Machine, MachineDescription};
+use thiserror::Error;
+
+use crate::machine::{BuildOptions, CylinderModel, Machine};
 use crate::model::Prescribed;
 use crate::solve::{SolveError, State};
-use crate::units::Unit;
 
 use super::equilibrium::{initial_residual, static_equilibrium};
 
@@ -44,61 +44,66 @@ pub struct InitialState {
 }
 
 /// Why no initial state was found (stage and cause).
-#[derive(Clone, Debug, PartialEq)]
-pub struct InitialStateError(pub String);
-
-fn stage(name: &str) -> impl Fn(SolveError) -> InitialStateError + '_ {
-    move |e| InitialStateError(format!("{name}: {e}"))
+#[derive(Clone, Debug, PartialEq, Error)]
+pub enum InitialStateError {
+    /// A stage's Newton iteration failed.
+    #[error("{stage}: {cause}")]
+    Solve {
+        /// The stage (`statics with the cylinders as rods`, `hydraulic steady state`, ...).
+        stage: &'static str,
+        /// The solver's fault.
+        cause: SolveError,
+    },
+    /// A stage's model could not be built or held.
+    #[error("{stage}: {cause}")]
+    Model {
+        /// The stage.
+        stage: &'static str,
+        /// The builder's or the model's fault.
+        cause: String,
+    },
+    /// A cylinder of the machine has no counterpart in a stage's model.
+    #[error("cylinder {cylinder}: {cause}")]
+    Cylinder {
+        /// Cylinder id.
+        cylinder: String,
+        /// What is missing.
+        cause: &'static str,
+    },
+    /// The whole machine's residual at the state is too large.
+    #[error("coupled residual check: scaled residual {residual_norm:.3e} at unknown {worst_unknown} exceeds {limit:e}")]
+    Residual {
+        /// Largest scaled residual.
+        residual_norm: f64,
+        /// The unknown where it is attained.
+        worst_unknown: String,
+        /// [`INITIAL_RESIDUAL_LIMIT`].
+        limit: f64,
+    },
 }
 
-/// The description of the structure alone, each cylinder an equivalent rod.
-fn structure_with_rods(d: &MachineDescription) -> Result<MachineDescription, InitialStateError> {
-    let mut s = d.clone();
-    s.hydraulics = Default::default();
-    s.cylinders.clear();
-    s.limit_switches.clear();
-    s.sensors.clear();
-    s.hot_spots.clear();
-    let bulk = d.fluid.as_ref().map_or(0.0, |f| f.bulk_modulus_mpa * 1e6);
-    let position = |id: &str| {
-        d.structure
-            .nodes
-            .iter()
-            .find(|n| n.id == id)
-            .map(|n| nalgebra::Vector3::from(n.position_m))
-    };
-    for c in &d.cylinders {
-        let (Some(a), Some(b)) = (position(&c.cap_node), position(&c.rod_node)) else {
-            return Err(InitialStateError(format!("cylinder {}: end node missing", c.id)));
-        };
-        let area_a = std::f64::consts::PI / 4.0 * (c.piston_diameter_mm * 1e-3).powi(2);
-        let area_b = area_a - std::f64::consts::PI / 4.0 * (c.rod_diameter_mm * 1e-3).powi(2);
-        let stroke = c.stroke_mm * 1e-3;
-        let x = c.reference_stroke_mm.map_or(0.5 * stroke, |s| s * 1e-3);
-        let volume_a = Unit::Litre.to_si(c.dead_volume_a_l) + area_a * x;
-        let volume_b = Unit::Litre.to_si(c.dead_volume_b_l) + area_b * (stroke - x);
-        let k_h = bulk * (area_a * area_a / volume_a + area_b * area_b / volume_b);
-        if !(k_h.is_finite() && k_h > 0.0) {
-            return Err(InitialStateError(format!(
-                "cylinder {}: no positive hydraulic stiffness for the equivalent rod",
-                c.id
-            )));
-        }
-        s.structure.elements.push(StructuralElementSpec::Rod {
-            id: c.id.clone(),
-            nodes: [c.cap_node.clone(), c.rod_node.clone()],
-            ea_n: k_h * (b - a).norm(),
-            mass_kg: 0.0,
-            extension: None,
-        });
+fn stage(stage: &'static str) -> impl Fn(SolveError) -> InitialStateError {
+    move |cause| InitialStateError::Solve { stage, cause }
+}
+
+fn model_stage<E: ToString>(stage: &'static str) -> impl Fn(E) -> InitialStateError {
+    move |cause| InitialStateError::Model {
+        stage,
+        cause: cause.to_string(),
     }
-    Ok(s)
+}
+
+/// The machine rebuilt from its description with `options`, on the
+/// machine's current signals (a duty cycle may have replaced scenarios).
+fn rebuild(machine: &Machine, options: &BuildOptions, name: &'static str) -> Result<Machine, InitialStateError> {
+    let mut m = Machine::build_with(machine.description.clone(), options).map_err(model_stage(name))?;
+    m.model.signals = machine.model.signals.clone();
+    Ok(m)
 }
 
 /// Stages 1-4 of the module docs.
 pub fn initial_state(machine: &Machine) -> Result<InitialState, InitialStateError> {
-    let d = &machine.description;
-    if d.cylinders.is_empty() {
+    if machine.cylinders.is_empty() {
         let eq = static_equilibrium(machine, 0.0).map_err(stage("static equilibrium"))?;
         let (residual_norm, worst_unknown) = initial_residual(machine, &eq.state).map_err(stage("residual check"))?;
         return Ok(InitialState {
@@ -108,14 +113,13 @@ pub fn initial_state(machine: &Machine) -> Result<InitialState, InitialStateErro
             worst_unknown,
         });
     }
-    let build = |desc: MachineDescription| {
-        let mut m = Machine::build(desc).map_err(|e| InitialStateError(e.to_string()))?;
-        m.model.signals = machine.model.signals.clone();
-        Ok::<_, InitialStateError>(m)
-    };
     // 1. the structure with rods
-    let rods = build(structure_with_rods(d)?)?;
-    let structure = static_equilibrium(&rods, 0.0).map_err(stage("statics with the cylinders as rods"))?;
+    const RODS: &str = "statics with the cylinders as rods";
+    let rod_options = BuildOptions {
+        cylinders: CylinderModel::EquivalentRods,
+    };
+    let rods = rebuild(machine, &rod_options, RODS)?;
+    let structure = static_equilibrium(&rods, 0.0).map_err(stage(RODS))?;
     let mut u = machine.initial.u.clone();
     for (full, part) in machine.structural_nodes.iter().zip(&rods.structural_nodes) {
         for (a, b) in full.dofs.ids().iter().zip(part.dofs.ids()) {
@@ -124,32 +128,35 @@ pub fn initial_state(machine: &Machine) -> Result<InitialState, InitialStateErro
     }
     // 2. chamber pressures from the rod forces
     let mut held = Vec::new();
-    for c in &d.cylinders {
-        let rod = rods
-            .model
-            .element_index(&c.id)
-            .ok_or_else(|| InitialStateError(format!("cylinder {}: equivalent rod missing", c.id)))?;
-        let s = &structure.state;
-        let tension = rods.model.element_outputs(rod, 0.0, &s.u, &s.v, &s.a)[0];
-        let area_a = std::f64::consts::PI / 4.0 * (c.piston_diameter_mm * 1e-3).powi(2);
-        let area_b = area_a - std::f64::consts::PI / 4.0 * (c.rod_diameter_mm * 1e-3).powi(2);
-        let node = |id: &str| machine.pressure_nodes.iter().find(|p| p.id == id);
-        let (Some(pa), Some(pb)) = (node(&c.chamber_a), node(&c.chamber_b)) else {
-            return Err(InitialStateError(format!("cylinder {}: chamber node missing", c.id)));
+    for (k, c) in machine.cylinders.iter().enumerate() {
+        let missing = |cause| InitialStateError::Cylinder {
+            cylinder: c.id.clone(),
+            cause,
         };
-        let p_b = u[pb.unknown.0];
+        let rod = rods
+            .cylinders
+            .get(k)
+            .filter(|r| r.id == c.id)
+            .ok_or_else(|| missing("equivalent rod missing"))?;
+        let chambers = c.unknowns.ok_or_else(|| missing("chamber node missing"))?;
+        let s = &structure.state;
+        let tension = rods.model.element_outputs(rod.element, 0.0, &s.u, &s.v, &s.a)[0];
+        let (area_a, area_b) = rod.equivalent_rod_areas();
+        let (pa, pb) = (chambers.pressure_a, chambers.pressure_b);
+        let p_b = u[pb.0];
         let p_a = (-tension + area_b * p_b) / area_a;
-        if !machine.model.is_prescribed(pa.unknown.0) {
-            u[pa.unknown.0] = p_a;
+        if !machine.model.is_prescribed(pa.0) {
+            u[pa.0] = p_a;
         }
-        held.extend([pa.unknown, pb.unknown]);
-        if let Some(z) = machine.model.unknowns.find(&format!("{}.z", c.id)) {
+        held.extend([pa, pb]);
+        if let Some(z) = chambers.bristle {
             u[z.0] = 0.0;
             held.push(z);
         }
     }
     // 3. hydraulic steady state with structure and chambers held
-    let mut circuit = build(d.clone())?;
+    const CIRCUIT: &str = "hydraulic steady state";
+    let mut circuit = rebuild(machine, &BuildOptions::default(), CIRCUIT)?;
     for n in &machine.structural_nodes {
         held.extend(n.dofs.ids());
     }
@@ -158,19 +165,20 @@ pub fn initial_state(machine: &Machine) -> Result<InitialState, InitialStateErro
             circuit
                 .model
                 .prescribe(id, Prescribed::Constant(u[id.0]))
-                .map_err(|e| InitialStateError(e.to_string()))?;
+                .map_err(model_stage(CIRCUIT))?;
         }
     }
     circuit.initial = State::at_rest(0.0, u);
-    let hydraulic = static_equilibrium(&circuit, 0.0).map_err(stage("hydraulic steady state"))?;
+    let hydraulic = static_equilibrium(&circuit, 0.0).map_err(stage(CIRCUIT))?;
     // 4. the coupled check
     let state = hydraulic.state;
     let (residual_norm, worst_unknown) = initial_residual(machine, &state).map_err(stage("residual check"))?;
     if residual_norm > INITIAL_RESIDUAL_LIMIT {
-        return Err(InitialStateError(format!(
-            "coupled residual check: scaled residual {residual_norm:.3e} at unknown {worst_unknown} exceeds \
-             {INITIAL_RESIDUAL_LIMIT:e}"
-        )));
+        return Err(InitialStateError::Residual {
+            residual_norm,
+            worst_unknown,
+            limit: INITIAL_RESIDUAL_LIMIT,
+        });
     }
     Ok(InitialState {
         state,

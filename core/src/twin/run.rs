@@ -70,7 +70,7 @@ pub fn run(
     }
 
     let cancelled = || options.cancel.as_ref().is_some_and(CancelFlag::is_cancelled);
-    let start = initial_state(machine).map_err(|e| initial_error(e.0))?;
+    let start = initial_state(machine).map_err(|e| initial_error(e.to_string()))?;
     if deadline.is_some_and(|d| Instant::now() >= d) {
         return Err(RunError::WallTimeExceeded { t_s: 0.0 });
     }

@@ -12,7 +12,7 @@ use hydrotwin_core::twin::{initial_state, static_equilibrium};
 pub fn equilibrium(machine: &Machine, time: f64) -> anyhow::Result<(State, usize)> {
     let name = &machine.description.name;
     if time == 0.0 {
-        let s = initial_state(machine).map_err(|e| anyhow!("initial state of machine {name}: {}", e.0))?;
+        let s = initial_state(machine).map_err(|e| anyhow!("initial state of machine {name}: {e}"))?;
         return Ok((s.state, s.newton_iterations));
     }
     let eq = static_equilibrium(machine, time).with_context(|| format!("static equilibrium of machine {name}"))?;
