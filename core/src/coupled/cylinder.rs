@@ -268,9 +268,14 @@ impl Cylinder {
     pub fn add_unknowns(unknowns: &mut Unknowns, name: &str, friction: &Friction) -> CylinderUnknowns {
         let pressure_a = unknowns.add(format!("{name}.p_a"), Order::First, Field::Pressure, 1e5);
         let pressure_b = unknowns.add(format!("{name}.p_b"), Order::First, Field::Pressure, 1e5);
-        let bristle = friction
-            .has_bristle()
-            .then(|| unknowns.add(format!("{name}.z"), Order::First, Field::Internal, 1e-5));
+        let bristle = friction.has_bristle().then(|| {
+            unknowns.add(
+                format!("{name}.z"),
+                Order::First,
+                Field::Internal,
+                DEFAULT_BRISTLE_SCALE,
+            )
+        });
         CylinderUnknowns {
             pressure_a,
             pressure_b,

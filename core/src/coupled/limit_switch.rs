@@ -19,7 +19,9 @@ use nalgebra::Vector3;
 use super::axis::Axis;
 use super::error::CylinderError;
 use crate::hyd::smooth::smoothstep;
-use crate::model::{Element, EvalContext, LocalContribution, LocalState, OutputSpec, SignalId, UnknownId};
+use crate::model::{
+    Element, EvalContext, Field, LocalContribution, LocalState, Order, OutputSpec, SignalId, UnknownId, Unknowns,
+};
 
 /// Where a limit switch is on, in stroke (m).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -61,6 +63,17 @@ pub struct LimitSwitch {
 }
 
 impl LimitSwitch {
+    /// Adds the switch state `{name}.s` (0 off .. 1 on; algebraic, field
+    /// Spool, scale 1).
+    pub fn add_state_unknown(unknowns: &mut Unknowns, name: &str) -> UnknownId {
+        unknowns.add(format!("{name}.s"), Order::Algebraic, Field::Spool, 1.0)
+    }
+
+    /// The switch state unknown.
+    pub fn state_unknown(&self) -> UnknownId {
+        self.ids[6]
+    }
+
     /// A switch reading the stroke between node translations `cap` and
     /// `rod` (reference positions `cap_position`, `rod_position`; length
     /// `length_at_zero_stroke` at zero stroke), writing the state unknown `state`.

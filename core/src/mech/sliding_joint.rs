@@ -23,7 +23,9 @@ use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 use super::error::{MechError, finite_vector, positive};
 use super::joint_frame::{JointRotations, JointTriad, vector_at};
 use super::node::NodeDofs;
-use crate::model::{Element, EvalContext, LocalContribution, LocalState, OutputSpec, UnknownId};
+use crate::model::{
+    Element, EvalContext, Field, LocalContribution, LocalState, Order, OutputSpec, UnknownId, Unknowns,
+};
 
 /// Number of rotating vectors `q_k = R z_k`: `R_A e, R_A a, R_B a, R_A b, R_B b, R_A c, R_B c`.
 const VECTORS: usize = 7;
@@ -44,6 +46,16 @@ pub struct SlidingJoint {
 }
 
 impl SlidingJoint {
+    /// Adds the slide `{name}.s` (algebraic, field Displacement, scale 1 mm).
+    pub fn add_slide_unknown(unknowns: &mut Unknowns, name: &str) -> UnknownId {
+        unknowns.add(format!("{name}.s"), Order::Algebraic, Field::Displacement, 1e-3)
+    }
+
+    /// The slide unknown.
+    pub fn slide_unknown(&self) -> UnknownId {
+        self.ids[12]
+    }
+
     /// Node B of `nodes` slides along `axis` (global direction in the
     /// reference state, fixed in node A's triad) with slide coordinate
     /// unknown `slide` (zero at the reference positions `positions`);

@@ -16,6 +16,10 @@ use crate::hyd::{EndKind, Fluid};
 use crate::mech::{GravityPoint, SectionProperties};
 use crate::model::{Element, Model, SignalId, UnknownId};
 
+/// A reference that did not resolve (its fault is already recorded).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(in crate::machine) struct MissingReference;
+
 /// A pressure node as the resolvers know it.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct ResolvedPressure {
@@ -115,11 +119,16 @@ impl<'d> BuildContext<'d> {
         found
     }
 
-    /// An optional input reference: `Ok(None)` when absent, `Err(())` when
+    /// An optional input reference: `Ok(None)` when absent, an error when
     /// given but missing (the fault is recorded).
-    pub fn optional_input(&mut self, location: &str, field: &str, id: Option<&str>) -> Result<Option<SignalId>, ()> {
+    pub fn optional_input(
+        &mut self,
+        location: &str,
+        field: &str,
+        id: Option<&str>,
+    ) -> Result<Option<SignalId>, MissingReference> {
         match id {
-            Some(id) => self.input(location, field, id).map(Some).ok_or(()),
+            Some(id) => self.input(location, field, id).map(Some).ok_or(MissingReference),
             None => Ok(None),
         }
     }

@@ -8,7 +8,6 @@ use super::context::{BuildContext, boxed};
 use super::cylinder::length_at_zero_stroke;
 use super::spec::BuildSpec;
 use crate::coupled::{LimitSwitch, SwitchWindow};
-use crate::model::{Field, Order};
 
 impl BuildSpec for LimitSwitchSpec {
     const LIST: &'static str = "limit_switches";
@@ -38,10 +37,7 @@ impl BuildSpec for LimitSwitchSpec {
             width: l.width_mm * 1e-3,
         };
         let length0 = length_at_zero_stroke(c, &cap, &rod);
-        let state = ctx
-            .model
-            .unknowns
-            .add(format!("{}.s", l.id), Order::Algebraic, Field::Spool, 1.0);
+        let state = LimitSwitch::add_state_unknown(&mut ctx.model.unknowns, &l.id);
         let e0 = enable.map_or(1.0, |s| ctx.model.signals.value(s, 0.0).clamp(0.0, 1.0));
         let s0 = e0 * window.value((rod.position - cap.position).norm() - length0).0;
         let switch = LimitSwitch::new(

@@ -7,9 +7,19 @@
 //! elements, which the solver's results depend on): ids, inputs,
 //! structure, limit switches, hydraulic nodes and components, cylinders,
 //! gravity, reduced bodies, sliding joints, then hot spots, quantities and
-//! sensors. Each spec kind builds itself ([`BuildSpec`]) against the
-//! [`BuildContext`]: its file resolves its references, converts to SI and
-//! adds its unknowns and elements.
+//! sensors. Each spec kind builds itself (`spec::BuildSpec`) against the
+//! build context (`context::BuildContext`): its file resolves its
+//! references, converts to SI and adds its unknowns and elements, which
+//! create their own internal unknowns.
+//!
+//! A new list of specs in the description (`[[payloads]]`, say) is one file
+//! here, `payloads.rs`, with `impl BuildSpec for PayloadSpec` (its `LIST`,
+//! `spec_id` and `build`), and one line in [`Machine::build_with`]:
+//! `build_all(&mut ctx, &d.payloads);` at the place in the stage order
+//! where its unknowns and elements belong. A new hydraulic component is a
+//! spec struct with `impl ComponentKind` (in `machine/hydraulics.rs`), one
+//! variant of `ComponentSpec` and one line of `each_component!`, and a file
+//! in `components/` with its `build`.
 
 mod components;
 mod context;

@@ -1,5 +1,5 @@
 //! Sliding joints (telescopic extensions, seed 003): a joint between two
-//! nodes along an axis with its slide as an algebraic unknown (scale 1 mm),
+//! nodes along an axis with its slide as an algebraic unknown,
 //! optionally prescribed by an input; then the followers that tie one
 //! joint's slide to another's (`s_follower = ratio s_leader`).
 
@@ -10,10 +10,7 @@ use nalgebra::Vector3;
 use super::super::components::SlidingJointSpec;
 use super::context::{BuildContext, boxed};
 use crate::mech::{SlideFollower, SlidingJoint};
-use crate::model::{Field, Order, Prescribed, UnknownId};
-
-/// Scale of a slide, m.
-const SLIDE_SCALE: f64 = 1e-3;
+use crate::model::{Prescribed, UnknownId};
 
 /// Every joint, then every follower.
 pub(super) fn build_sliding_joints(ctx: &mut BuildContext) {
@@ -38,12 +35,7 @@ impl SlidingJointSpec {
         let (a, b) = ctx.node_pair(location, &j.nodes);
         let signal = ctx.optional_input(location, "slide", j.slide.as_deref()).ok()?;
         let (Some(a), Some(b)) = (a, b) else { return None };
-        let slide = ctx.model.unknowns.add(
-            format!("{}.s", j.id),
-            Order::Algebraic,
-            Field::Displacement,
-            SLIDE_SCALE,
-        );
+        let slide = SlidingJoint::add_slide_unknown(&mut ctx.model.unknowns, &j.id);
         let joint = SlidingJoint::new(
             j.id.clone(),
             [a.dofs, b.dofs],
