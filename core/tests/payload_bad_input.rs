@@ -33,7 +33,10 @@ fn a_load_cell_input_in_a_pressure_unit_is_a_named_fault() {
         input: "load-cell".into(),
     };
     let e = Machine::build(d).unwrap_err().to_string();
-    assert!(e.contains("payloads[0] (cassette)") && e.contains("\"load-cell\" is not in a mass unit"), "{e}");
+    assert!(
+        e.contains("payloads[0] (cassette)") && e.contains("\"load-cell\" is not in a mass unit"),
+        "{e}"
+    );
 }
 
 /// Without the stroke channel the run keeps the file's rated cassette and
@@ -48,7 +51,10 @@ fn missing_stroke_channel_is_reported_not_silent() {
     let out = run(&mut twin, Some(&telemetry), &RunOptions::default(), &mut |_| {}).unwrap();
     match &out.payloads[0].source {
         PayloadSource::File { reason } => {
-            assert!(reason.contains("x_lift_mm") && reason.contains("lift-cylinder"), "{reason}")
+            assert!(
+                reason.contains("x_lift_mm") && reason.contains("lift-cylinder"),
+                "{reason}"
+            )
         }
         other => panic!("expected the file's payload with a reason, got {other:?}"),
     }

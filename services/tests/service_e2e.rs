@@ -1034,6 +1034,22 @@ fn serve_demo_prints_its_key_and_finishes_the_demo_runs() {
         }
     }
     assert!(done >= DEMO_MACHINES.len(), "{done} demo runs");
+    // the cmm-lift's work cycle: the twin estimated the cassette of each lift
+    // (truth in tests/field/cmm-lift-work-60s.toml: ten lifts, two of them
+    // empty) to within 1 % of the rated 9000 kg
+    let truth = [5400.0, 9000.0, 7650.0, 10800.0, 2700.0, 8550.0, 6300.0, 9900.0];
+    let cmm = assets.iter().find(|a| a["machine"] == "cmm-lift").unwrap();
+    let (_, runs) = get(&server, &format!("/api/v1/assets/{}/runs", cmm["id"].as_str().unwrap()), &key);
+    let summary = &runs[0]["summary"];
+    let payload = &summary["payloads"][0];
+    assert_eq!(payload["source"], "estimated", "{summary}");
+    let lifts = payload["lifts"].as_array().unwrap();
+    assert_eq!(lifts.len(), truth.len(), "{payload}");
+    for (lift, m) in lifts.iter().zip(truth) {
+        let estimated = lift["mass_kg"].as_f64().unwrap();
+        assert!((estimated - m).abs() <= 90.0, "{estimated} kg vs {m} kg");
+    }
+    assert_eq!(summary["follows_machine"], true, "{summary}");
     let cookie = format!("hydrotwin_key={key}");
     let response = agent()
         .get(&format!("{}/", server.base))

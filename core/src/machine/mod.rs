@@ -19,7 +19,10 @@ pub mod payload;
 mod sensor;
 pub mod structure;
 
-pub use build::{Machine, MachineInput, MachinePayload, PressureNode, Quantity, QuantitySource, StructuralNode};
+pub use build::{
+    BuildOptions, CylinderModel, Machine, MachineCylinder, MachineInput, MachinePayload, PressureNode, Quantity,
+    QuantitySource, STROKE_ROD_STIFFENING, StructuralNode,
+};
 pub use description::{IntegratorSpec, MachineDescription, SimulationSpec};
 pub use fault::{Fault, Faults, MachineError};
 pub use hot_spot::HotSpotSpec;

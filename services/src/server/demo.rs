@@ -1,7 +1,9 @@
 //! `hydrotwin serve --demo`: a demo tenant with a new key, one asset of each
-//! built-in machine and its machine family's recorded duty cycle (tests/data)
-//! queued for each asset whose machine knows its channels, so the first
-//! start shows numbers.
+//! built-in machine and its machine family's recorded work cycle (tests/data,
+//! field telemetry of a truth variant: payloads picked up and set down,
+//! sensor noise) queued for each asset whose machine knows its channels, so
+//! the first start shows payloads per lift, fits that are not zero and
+//! remaining lives an engineer recognises.
 
 use hydrotwin_core::machine::builtin;
 
@@ -13,19 +15,15 @@ use crate::store::{NewAsset, NewDutyCycle, StoreError};
 /// Name of the demo tenant.
 pub const DEMO_TENANT: &str = "demo";
 
-/// The recorded duty cycles of the demo by machine-name prefix, the longest
-/// matching prefix first (each made by running its machine, see
+/// The recorded work cycles of the demo by machine-name prefix, the longest
+/// matching prefix first (each made from a recipe in tests/field, see
 /// tests/data/README.md).
 const DEMO_DUTY_CYCLES: &[(&str, &str)] = &[
-    (
-        "hooklift-reduced",
-        include_str!("../../../tests/data/hooklift-reduced-duty-1.csv"),
-    ),
-    ("hooklift", include_str!("../../../tests/data/hooklift-duty-1.csv")),
-    ("cmm-lift", include_str!("../../../tests/data/cmm-lift-duty-1.csv")),
+    ("hooklift", include_str!("../../../tests/data/hooklift-work-1.csv")),
+    ("cmm-lift", include_str!("../../../tests/data/cmm-lift-work-60s.csv")),
     (
         "forwarder-loader",
-        include_str!("../../../tests/data/forwarder-loader-duty-1.csv"),
+        include_str!("../../../tests/data/forwarder-loader-work-1.csv"),
     ),
 ];
 

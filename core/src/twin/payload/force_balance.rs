@@ -5,10 +5,9 @@
 //!
 //! The machine's structure is solved statically with every cylinder as a
 //! length-controlled rod (seed 000 ch. 2.3.3) whose length follows the
-//! measured stroke, 100 times stiffer than the cylinder's hydraulic
-//! stiffness `k_h = B (A_A^2 / V_A + A_B^2 / V_B)` so that the solved
-//! configuration is the measured one to within `F / (100 k_h)` (tens of
-//! micrometres). The rod's compression is the hydraulic force the
+//! measured stroke ([`CylinderModel::StrokeDrivenRods`]), 100 times stiffer
+//! than the cylinder's hydraulic stiffness so that the solved configuration
+//! is the measured one to within `F / (100 k_h)` (tens of micrometres). The rod's compression is the hydraulic force the
 //! structure needs. Two sweeps along the samples, with the payload's mass
 //! at zero and at its rated value, give `F0` and `G = (F_rated - F0) / m_r`:
 //! `F` is affine in the payload's mass for a given configuration to within
@@ -21,9 +20,8 @@
 //! with the square root of the samples in a block); a block where a
 //! needed channel has no valid sample is left out.
 
-use crate::machine::structure::StructuralElementSpec;
-use crate::machine::{InputSpec, Machine, MachineDescription, MachinePayload};
-use crate::model::{Interpolation, Signal};
+use crate::machine::{BuildOptions, CylinderModel, Machine, MachinePayload};
+use crate::model::{Interpolation, Signal, SignalId};
 use crate::solve::{NewtonOptions, State, StaticOptions, solve_static};
 use crate::units::Unit;
 
@@ -33,9 +31,6 @@ use super::segments::ForceSample;
 
 /// Length of the blocks the samples are averaged over, s.
 pub const BLOCK_S: f64 = 0.02;
-
-/// How much stiffer than its hydraulic stiffness a cylinder's rod is.
-const ROD_STIFFENING: f64 = 100.0;
 
 /// What the force balance needs of one cylinder.
 #[derive(Clone, Debug, PartialEq)]
@@ -50,14 +45,10 @@ pub(super) struct CylinderChannels {
     pub reference_stroke: f64,
     /// Channels of the A and B chamber pressures and of the stroke.
     pub channels: [String; 3],
-    /// Hydraulic stiffness at the reference stroke, N/m.
-    pub hydraulic_stiffness: f64,
 }
 
 /// The channels that measure a cylinder's chamber pressures and stroke.
 pub(super) fn cylinder_channels(machine: &Machine, duty: &DutyCycle) -> Result<Vec<CylinderChannels>, PayloadError> {
-    let d = &machine.description;
-    let bulk = d.fluid.as_ref().map_or(0.0, |f| f.bulk_modulus_mpa * 1e6);
     let channel_of = |quantity: &str| {
         machine
             .sensors
@@ -66,45 +57,31 @@ pub(super) fn cylinder_channels(machine: &Machine, duty: &DutyCycle) -> Result<V
             .map(|s| s.channel.clone())
     };
     let mut out = Vec::new();
-    for c in &d.cylinders {
+    for (spec, c) in machine.description.cylinders.iter().zip(&machine.cylinders) {
         let wanted = [
-            format!("p_{}_bar", c.chamber_a),
-            format!("p_{}_bar", c.chamber_b),
+            format!("p_{}_bar", spec.chamber_a),
+            format!("p_{}_bar", spec.chamber_b),
             format!("{}_stroke_mm", c.id),
         ];
         let mut channels = Vec::new();
         for q in &wanted {
             match channel_of(q) {
                 Some(ch) if duty.channel(&ch).is_some() => channels.push(ch),
-                Some(ch) => {
+                channel => {
                     return Err(PayloadError::MissingChannel {
                         cylinder: c.id.clone(),
                         quantity: q.clone(),
-                        channel: Some(ch),
-                    });
-                }
-                None => {
-                    return Err(PayloadError::MissingChannel {
-                        cylinder: c.id.clone(),
-                        quantity: q.clone(),
-                        channel: None,
+                        channel,
                     });
                 }
             }
         }
-        let area_a = std::f64::consts::FRAC_PI_4 * (c.piston_diameter_mm * 1e-3).powi(2);
-        let area_b = area_a - std::f64::consts::FRAC_PI_4 * (c.rod_diameter_mm * 1e-3).powi(2);
-        let stroke = c.stroke_mm * 1e-3;
-        let x = c.reference_stroke_mm.map_or(0.5 * stroke, |s| s * 1e-3);
-        let volume_a = Unit::Litre.to_si(c.dead_volume_a_l) + area_a * x;
-        let volume_b = Unit::Litre.to_si(c.dead_volume_b_l) + area_b * (stroke - x);
         out.push(CylinderChannels {
             id: c.id.clone(),
-            area_a,
-            area_b,
-            reference_stroke: x,
+            area_a: c.geometry.area_a(),
+            area_b: c.geometry.area_b(),
+            reference_stroke: c.reference_stroke,
             channels: channels.try_into().unwrap_or_else(|_| unreachable!("three channels")),
-            hydraulic_stiffness: bulk * (area_a * area_a / volume_a + area_b * area_b / volume_b),
         });
     }
     if out.is_empty() {
@@ -154,45 +131,6 @@ fn blocks(duty: &DutyCycle, cylinders: &[CylinderChannels]) -> (Vec<f64>, Vec<Ve
     (times, values)
 }
 
-/// The structure alone with every cylinder a stiff rod whose unstressed
-/// length follows the input `<cylinder>.stroke` (extension from the
-/// reference stroke, m), and only `payload` among the payloads.
-fn rod_description(d: &MachineDescription, cylinders: &[CylinderChannels]) -> MachineDescription {
-    let mut s = d.clone();
-    s.hydraulics = Default::default();
-    s.cylinders.clear();
-    s.limit_switches.clear();
-    s.sensors.clear();
-    s.hot_spots.clear();
-    let position = |id: &str| {
-        d.structure
-            .nodes
-            .iter()
-            .find(|n| n.id == id)
-            .map(|n| nalgebra::Vector3::from(n.position_m))
-    };
-    for (c, spec) in cylinders.iter().zip(&d.cylinders) {
-        let length = match (position(&spec.cap_node), position(&spec.rod_node)) {
-            (Some(a), Some(b)) => (b - a).norm(),
-            _ => 1.0,
-        };
-        s.inputs.push(InputSpec {
-            id: format!("{}.stroke", c.id),
-            unit: "m".into(),
-            channel: None,
-            scenario: None,
-        });
-        s.structure.elements.push(StructuralElementSpec::Rod {
-            id: c.id.clone(),
-            nodes: [spec.cap_node.clone(), spec.rod_node.clone()],
-            ea_n: ROD_STIFFENING * c.hydraulic_stiffness * length,
-            mass_kg: 0.0,
-            extension: Some(format!("{}.stroke", c.id)),
-        });
-    }
-    s
-}
-
 /// The force balance of `payload` at every block of the duty cycle.
 pub(super) fn force_samples(
     machine: &Machine,
@@ -204,15 +142,27 @@ pub(super) fn force_samples(
     if times.len() < 3 {
         return Err(PayloadError::TooFewSamples { samples: times.len() });
     }
-    let mut rods = Machine::build(rod_description(&machine.description, cylinders))
-        .map_err(|e| PayloadError::Model(e.to_string()))?;
+    let options = BuildOptions {
+        cylinders: CylinderModel::StrokeDrivenRods,
+    };
+    let mut rods =
+        Machine::build_with(machine.description.clone(), &options).map_err(|e| PayloadError::Model(e.to_string()))?;
+    // the machine's signals as this run has them (telemetry, other payloads), by name
+    for k in 0..rods.model.signals.len() {
+        let id = SignalId(k);
+        if let Some(own) = machine.model.signals.find(rods.model.signals.name(id)) {
+            let signal = machine.model.signals.get(own).clone();
+            rods.model.signals.set(id, signal);
+        }
+    }
     for (k, c) in cylinders.iter().enumerate() {
         let extension: Vec<f64> = values.iter().map(|row| row[k][2] - c.reference_stroke).collect();
-        let id = rods
-            .model
-            .signals
-            .find(&format!("{}.stroke", c.id))
-            .ok_or_else(|| PayloadError::Model(format!("stroke input of {} missing", c.id)))?;
+        let id: SignalId = rods
+            .cylinders
+            .iter()
+            .find(|r| r.id == c.id)
+            .and_then(|r| r.stroke_signal)
+            .ok_or_else(|| PayloadError::Model(format!("stroke-driven rod of {} missing", c.id)))?;
         let signal = Signal::table(times.clone(), extension, Interpolation::Linear)
             .map_err(|e| PayloadError::Model(e.to_string()))?;
         rods.model.signals.set(id, signal);
@@ -223,16 +173,13 @@ pub(super) fn force_samples(
         .find(|p| p.id == payload.id)
         .map(|p| p.mass_signal)
         .ok_or_else(|| PayloadError::Model(format!("payload {} missing", payload.id)))?;
-    for other in rods.payloads.clone().iter().filter(|p| p.id != payload.id) {
-        // other payloads keep what the machine's own signals give them
-        let s = machine.model.signals.get(other.mass_signal).clone();
-        rods.model.signals.set(other.mass_signal, s);
-    }
     let elements: Vec<usize> = cylinders
         .iter()
         .map(|c| {
-            rods.model
-                .element_index(&c.id)
+            rods.cylinders
+                .iter()
+                .find(|r| r.id == c.id)
+                .map(|r| r.element)
                 .ok_or_else(|| PayloadError::Model(format!("rod of {} missing", c.id)))
         })
         .collect::<Result<_, _>>()?;
