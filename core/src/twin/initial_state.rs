@@ -7,8 +7,11 @@
 //!    (`EA = k_h L`; seed ch. 3.1.1), the circuit left out;
 //! 2. chamber pressures from the rod force `F` (compression positive):
 //!    `A_A p_A - A_B p_B = F` with `p_B` the B node's initial pressure
-//!    (seed ch. 3.2: `p = F / A`, B side at its low pressure); the seal's
-//!    bristles start undeflected (`z = 0`, no friction at rest);
+//!    (seed ch. 3.2: `p = F / A`, B side at its low pressure); when that
+//!    would put `p_A` below vacuum the load pulls the cylinder (a container
+//!    on a hooklift's retracting cylinders), which oil cannot do in tension,
+//!    and the B side carries it with `p_A` at its initial pressure instead; the
+//!    seal's bristles start undeflected (`z = 0`, no friction at rest);
 //! 3. hydraulic steady state of the circuit with the valves at their
 //!    initial position, the structure and the chamber pressures held;
 //! 4. the coupled residual of the whole machine at that state is checked:
@@ -25,6 +28,9 @@ use crate::model::Prescribed;
 use crate::solve::{SolveError, State};
 
 use super::equilibrium::{initial_residual, static_equilibrium};
+
+/// Gauge pressure of vacuum, Pa: the lowest pressure a chamber can hold.
+const VACUUM_GAUGE_PA: f64 = -101_325.0;
 
 /// Largest scaled residual accepted at the start: a correction of 1% of an
 /// unknown's scale (0.1 bar of pressure, 10 um of displacement).
@@ -143,10 +149,17 @@ pub fn initial_state(machine: &Machine) -> Result<InitialState, InitialStateErro
         let tension = rods.model.element_outputs(rod.element, 0.0, &s.u, &s.v, &s.a)[0];
         let (area_a, area_b) = rod.equivalent_rod_areas();
         let (pa, pb) = (chambers.pressure_a, chambers.pressure_b);
-        let p_b = u[pb.0];
-        let p_a = (-tension + area_b * p_b) / area_a;
-        if !machine.model.is_prescribed(pa.0) {
-            u[pa.0] = p_a;
+        let (p_a0, p_b0) = (u[pa.0], u[pb.0]);
+        let p_a = (-tension + area_b * p_b0) / area_a;
+        if p_a >= VACUUM_GAUGE_PA || machine.model.is_prescribed(pb.0) {
+            // the cap side carries the load, the rod side at its low pressure
+            if !machine.model.is_prescribed(pa.0) {
+                u[pa.0] = p_a;
+            }
+        } else {
+            // a pulling load (the cylinder held in tension): the rod side
+            // carries it, the cap side at its low pressure
+            u[pb.0] = (area_a * p_a0 + tension) / area_b;
         }
         held.extend([pa, pb]);
         if let Some(z) = chambers.bristle {

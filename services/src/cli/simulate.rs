@@ -150,11 +150,37 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<String> {
             "rms_error": f.rms_error,
             "max_error": f.max_error,
             "samples": f.samples,
+            "noise_sd": f.noise_sd,
+            "follows": f.follows,
         })).collect::<Vec<_>>(),
+        "payloads": output.payloads.iter().map(payload_json).collect::<Vec<_>>(),
         "drive_modes": output.drive_modes.iter().map(|(id, m)| (id.clone(), json!(format!("{m:?}").to_lowercase())))
             .collect::<serde_json::Map<_, _>>(),
         "events": output.events.iter().map(|(t, e)| json!({"time_s": t, "event": e})).collect::<Vec<_>>(),
         "out": args.out,
         "rrd": args.rrd,
     }))?)
+}
+
+/// A payload's source and lifts as the summary shows them.
+fn payload_json(p: &hydrotwin_core::twin::payload::PayloadReport) -> serde_json::Value {
+    use hydrotwin_core::twin::payload::PayloadSource;
+    let (source, detail) = match &p.source {
+        PayloadSource::Estimated => ("estimated", String::new()),
+        PayloadSource::LoadCell { channel } => ("load_cell", channel.clone()),
+        PayloadSource::File { reason } => ("file", reason.clone()),
+    };
+    json!({
+        "payload": p.payload,
+        "rated_mass_kg": p.rated_mass_kg,
+        "source": source,
+        "detail": detail,
+        "lifts": p.lifts.iter().map(|l| json!({
+            "pick_up_s": l.pick_up_s,
+            "set_down_s": l.set_down_s,
+            "mass_kg": l.mass_kg,
+            "standard_error_kg": l.standard_error_kg,
+            "flag": l.flag,
+        })).collect::<Vec<_>>(),
+    })
 }
