@@ -1039,7 +1039,11 @@ fn serve_demo_prints_its_key_and_finishes_the_demo_runs() {
     // empty) to within 1 % of the rated 9000 kg
     let truth = [5400.0, 9000.0, 7650.0, 10800.0, 2700.0, 8550.0, 6300.0, 9900.0];
     let cmm = assets.iter().find(|a| a["machine"] == "cmm-lift").unwrap();
-    let (_, runs) = get(&server, &format!("/api/v1/assets/{}/runs", cmm["id"].as_str().unwrap()), &key);
+    let (_, runs) = get(
+        &server,
+        &format!("/api/v1/assets/{}/runs", cmm["id"].as_str().unwrap()),
+        &key,
+    );
     let summary = &runs[0]["summary"];
     let payload = &summary["payloads"][0];
     assert_eq!(payload["source"], "estimated", "{summary}");
@@ -1078,7 +1082,13 @@ fn serve_demo_prints_its_key_and_finishes_the_demo_runs() {
         .call()
         .unwrap();
     assert_eq!(response.status().as_u16(), 200);
-    let bytes = response.into_body().read_to_vec().unwrap();
+    // a minute of the cmm-lift at 100 Hz records more than ureq's 10 MB default
+    let bytes = response
+        .into_body()
+        .with_config()
+        .limit(256 * 1024 * 1024)
+        .read_to_vec()
+        .unwrap();
     assert!(hydrotwin_service::recording::has_rrd_magic(&bytes));
     let (status, _) = get(&server, "/api/v1/assets", "ht_not_a_key");
     assert_eq!(status, 401);

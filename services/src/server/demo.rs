@@ -21,9 +21,12 @@ pub const DEMO_TENANT: &str = "demo";
 const DEMO_DUTY_CYCLES: &[(&str, &str)] = &[
     ("hooklift", include_str!("../../../tests/data/hooklift-work-1.csv")),
     ("cmm-lift", include_str!("../../../tests/data/cmm-lift-work-60s.csv")),
+    // the forwarder's work cycle with a grapple load takes 20 times the
+    // steps of its empty cycle (tests/data/README.md); until that is found
+    // the demo replays the empty cycle
     (
         "forwarder-loader",
-        include_str!("../../../tests/data/forwarder-loader-work-1.csv"),
+        include_str!("../../../tests/data/forwarder-loader-duty-1.csv"),
     ),
 ];
 

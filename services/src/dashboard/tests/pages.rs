@@ -42,14 +42,17 @@ fn empty_fleet_page_says_so() {
     assert!(!html.contains("<table"));
 }
 
-/// Life table, damage step chart, stress with band, rainflow bars and the
-/// dashed model-vs-measured overlay.
+/// Life table, damage step chart, payload per lift, stress with band,
+/// rainflow bars and the dashed model-vs-measured overlay; the warning that
+/// the twin does not follow the machine names the sensor.
 #[test]
 fn asset_page_shows_life_and_the_last_run_charts() {
     let html = asset_page(&fixture::asset());
     assert_safe(&html);
-    assert_eq!(html.matches(r#"<figure class="chart">"#).count(), 4);
+    assert_eq!(html.matches(r#"<figure class="chart">"#).count(), 5);
+    assert!(html.contains("The twin does not follow this machine"));
     for caption in [
+        "Payload per lift",
         "Damage over time",
         "Hot-spot stress",
         "Rainflow ranges",
@@ -90,6 +93,11 @@ fn run_page_shows_status_fits_and_hot_spots() {
     assert!(html.contains("3.200 bar") && html.contains("9.800 bar") && html.contains("6000"));
     assert!(html.contains("120.0 MPa") && html.contains("2.500e-7"));
     assert!(html.contains("valve"));
+    // the estimated cassette of the lift, its share of the rated mass, and
+    // the warning naming the sensor the model does not follow
+    assert!(html.contains("3598 &plusmn; 3 kg"), "{html}");
+    assert!(html.contains("estimated per lift from the chamber pressures and strokes"));
+    assert!(html.contains("The twin does not follow this machine"));
 
     let mut failed = fixture::run();
     failed.run.status = RunStatus::Failed;
