@@ -14,30 +14,89 @@
 //! which gives `dz/dt = A z`; the eigenvalues `lambda` of `A` give the
 //! natural frequency `|lambda| / 2 pi` and the damping ratio
 //! `-Re(lambda) / |lambda|`. Prescribed unknowns are held (zero perturbation).
+//!
+//! `A` mixes metres, radians, pascals and line states: its entries span
+//! twenty decades (4.6e14 for cmm-lift). It is balanced first
+//! ([`crate::math::balance`]); unbalanced, the eigenvalue error `eps ||A||`
+//! (~5 1/s there) gave undamped and slow modes positive real parts the model
+//! does not have (cmm-lift "-0.11 at 7.3 Hz", fig17-circuit "-0.24").
+//! What is left is sorted by [`ModeKind`], against the round-off of the
+//! balanced matrix `delta = n eps max|A'|`:
+//!
+//! - a real part within `delta` of zero is zero (an undamped mode has
+//!   damping ratio 0, not -1e-13);
+//! - an eigenvalue with `|lambda| <= sqrt(eps max|A'|)` is [`ModeKind::Neutral`]:
+//!   an eigenvalue 0, computed as a tiny number of either sign (a double
+//!   zero, as a mechanism without stiffness gives, splits into `+-sqrt(delta)`).
+//!   It is a direction along a family of equilibria, not a vibration: the
+//!   first-order states carry a conserved quantity (the oil volume trapped in
+//!   a closed chamber, which pressure and piston position both describe; the
+//!   LuGre bristle deflection at rest, `dz/dt = v`, an integrator), or a body
+//!   has no stiffness in some direction. [`Mode::carried_by`] names the
+//!   unknowns its eigenvector moves.
 
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use super::linearize::linearize;
 use super::state::State;
+use crate::math::balance::{Balanced, balance};
 use crate::model::{Model, Order};
+
+/// What an eigenvalue is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ModeKind {
+    /// A complex pair with `Re(lambda) <= 0`: a vibration, damped or undamped.
+    Oscillatory,
+    /// A real, negative eigenvalue: a motion or pressure that dies out
+    /// without oscillating (damping ratio 1).
+    Decaying,
+    /// `Re(lambda) > 0` beyond round-off: the equilibrium is unstable.
+    Growing,
+    /// An eigenvalue 0 within round-off: a family of equilibria (a conserved
+    /// quantity or a direction without stiffness), neither growing nor decaying.
+    Neutral,
+}
 
 /// One eigenvalue of the linearised system (one per complex-conjugate pair).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Mode {
-    /// Undamped natural frequency `|lambda| / 2 pi`, Hz.
+    /// Undamped natural frequency `|lambda| / 2 pi`, Hz (0 for a neutral mode).
     pub frequency_hz: f64,
-    /// Damping ratio `-Re(lambda) / |lambda|` (1 for a real, decaying eigenvalue;
-    /// negative for an unstable one).
+    /// Damping ratio `-Re(lambda) / |lambda|`: 1 for a decaying real
+    /// eigenvalue, 0 for an undamped vibration, negative only for a growing
+    /// mode; 0 for a neutral mode, where it is not defined.
     pub damping_ratio: f64,
-    /// Real part of the eigenvalue, 1/s.
+    /// Real part of the eigenvalue, 1/s (0 when within round-off of 0).
     pub eigenvalue_re: f64,
     /// Imaginary part of the eigenvalue (>= 0), rad/s.
     pub eigenvalue_im: f64,
     /// True for a complex pair (an oscillation), false for a real eigenvalue.
     pub oscillatory: bool,
+    /// What the eigenvalue is.
+    pub kind: ModeKind,
+    /// For a neutral mode, the unknowns its eigenvector moves most (relative
+    /// to their scales), largest first; empty for the other kinds.
+    pub carried_by: Vec<String>,
 }
+
+/// The modes and the bounds they were sorted by.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Spectrum {
+    /// Every mode, lowest frequency first.
+    pub modes: Vec<Mode>,
+    /// Round-off of an eigenvalue, 1/s: `n eps max|A'|` of the balanced
+    /// state matrix `A'`; real parts within it are taken as 0.
+    pub round_off_rad_s: f64,
+    /// Eigenvalues up to this modulus are [`ModeKind::Neutral`], 1/s:
+    /// `sqrt(eps max|A'|)`, the spread of a computed double zero.
+    pub neutral_below_rad_s: f64,
+}
+
+/// How many unknowns [`Mode::carried_by`] names.
+const CARRIERS: usize = 4;
 
 /// Why modes could not be computed.
 #[derive(Debug, Error, PartialEq)]
@@ -172,30 +231,130 @@ pub fn state_matrix(model: &Model, t: f64, u: &[f64], v: &[f64], a: &[f64]) -> R
 
 /// All modes of the model linearised at a state, lowest frequency first.
 pub fn linearized_modes(model: &Model, t: f64, u: &[f64], v: &[f64], a: &[f64]) -> Result<Vec<Mode>, ModesError> {
-    let am = state_matrix(model, t, u, v, a)?.a;
-    if am.nrows() == 0 {
-        return Ok(Vec::new());
+    Ok(linearized_spectrum(model, t, u, v, a)?.modes)
+}
+
+/// All modes of the model linearised at a state, with the bounds that sorted
+/// them into kinds (see the module documentation).
+pub fn linearized_spectrum(model: &Model, t: f64, u: &[f64], v: &[f64], a: &[f64]) -> Result<Spectrum, ModesError> {
+    let space = state_matrix(model, t, u, v, a)?;
+    let n = space.a.nrows();
+    if n == 0 {
+        return Ok(Spectrum {
+            modes: Vec::new(),
+            round_off_rad_s: 0.0,
+            neutral_below_rad_s: 0.0,
+        });
     }
-    let eig = am.complex_eigenvalues();
+    let balanced = balance(&space.a);
+    let size = balanced.matrix.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let round_off = n as f64 * f64::EPSILON * size;
+    let neutral_below = (f64::EPSILON * size).sqrt().max(round_off);
+    let eig = balanced.matrix.complex_eigenvalues();
     // one of each conjugate pair (the real Schur form gives real eigenvalues an exact zero imaginary part)
     let mut modes: Vec<Mode> = eig
         .iter()
         .filter(|l| l.im >= 0.0)
         .map(|l| {
-            let modulus = l.norm();
-            let oscillatory = l.im > 1e-9 * modulus.max(1e-300);
-            let damping_ratio = if modulus > 0.0 { -l.re / modulus } else { 0.0 };
+            if l.norm() <= neutral_below {
+                return Mode {
+                    frequency_hz: 0.0,
+                    damping_ratio: 0.0,
+                    eigenvalue_re: 0.0,
+                    eigenvalue_im: 0.0,
+                    oscillatory: false,
+                    kind: ModeKind::Neutral,
+                    carried_by: Vec::new(),
+                };
+            }
+            let re = if l.re.abs() <= round_off { 0.0 } else { l.re };
+            let modulus = re.hypot(l.im);
+            let oscillatory = l.im > round_off.max(1e-9 * modulus);
+            let kind = if re > 0.0 {
+                ModeKind::Growing
+            } else if oscillatory {
+                ModeKind::Oscillatory
+            } else {
+                ModeKind::Decaying
+            };
             Mode {
                 frequency_hz: modulus / (2.0 * std::f64::consts::PI),
-                damping_ratio,
-                eigenvalue_re: l.re,
-                eigenvalue_im: l.im.max(0.0),
+                damping_ratio: -re / modulus,
+                eigenvalue_re: re,
+                eigenvalue_im: if oscillatory { l.im } else { 0.0 },
                 oscillatory,
+                kind,
+                carried_by: Vec::new(),
             }
         })
         .collect();
     modes.sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
-    Ok(modes)
+    let neutral = modes.iter().filter(|m| m.kind == ModeKind::Neutral).count();
+    let mut basis = neutral_basis(&balanced, neutral, neutral_below).into_iter();
+    for mode in modes.iter_mut().filter(|m| m.kind == ModeKind::Neutral) {
+        if let Some(x) = basis.next() {
+            mode.carried_by = carriers(model, &space, &balanced, &x);
+        }
+    }
+    Ok(Spectrum {
+        modes,
+        round_off_rad_s: round_off,
+        neutral_below_rad_s: neutral_below,
+    })
+}
+
+/// An orthonormal basis of the `count` neutral directions of the balanced
+/// state matrix: block inverse iteration, shifted by the neutral bound so
+/// the factorisation is regular (empty when it is not).
+fn neutral_basis(balanced: &Balanced, count: usize, shift: f64) -> Vec<DVector<f64>> {
+    let n = balanced.matrix.nrows();
+    if count == 0 {
+        return Vec::new();
+    }
+    let mut shifted = balanced.matrix.clone();
+    for i in 0..n {
+        shifted[(i, i)] += shift;
+    }
+    let lu = shifted.lu();
+    let mut x = DMatrix::from_fn(n, count, |i, j| {
+        1.0 + 0.5 * (0.37 * (i + 7 * j) as f64).sin() + (i == j) as u8 as f64
+    });
+    for _ in 0..3 {
+        let Some(next) = lu.solve(&x) else {
+            return Vec::new();
+        };
+        if next.iter().any(|v| !v.is_finite()) {
+            return Vec::new();
+        }
+        x = next.qr().q();
+    }
+    x.column_iter().map(|c| c.into_owned()).collect()
+}
+
+/// The unknowns a neutral direction `x` (of the balanced matrix) moves
+/// most, mapped back through the balancing and measured against each
+/// unknown's scale; a displacement and its rate count as one unknown.
+fn carriers(model: &Model, space: &StateSpace, balanced: &Balanced, x: &DVector<f64>) -> Vec<String> {
+    let specs = model.unknowns.specs();
+    let ns = space.second_order.len();
+    let mut weight: Vec<(f64, usize)> = Vec::with_capacity(ns + space.first_order.len());
+    for (k, &i) in space.second_order.iter().enumerate() {
+        let moved = (x[k] * balanced.scale[k])
+            .abs()
+            .max((x[ns + k] * balanced.scale[ns + k]).abs());
+        weight.push((moved / specs[i].scale, i));
+    }
+    for (k, &i) in space.first_order.iter().enumerate() {
+        weight.push(((x[2 * ns + k] * balanced.scale[2 * ns + k]).abs() / specs[i].scale, i));
+    }
+    weight.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let largest = weight.first().map_or(0.0, |w| w.0);
+    weight
+        .iter()
+        .take(CARRIERS)
+        .filter(|w| w.0 >= 0.1 * largest)
+        .map(|w| specs[w.1].name.clone())
+        .collect()
 }
 
 #[cfg(test)]
