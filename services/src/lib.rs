@@ -11,3 +11,4 @@ pub mod recording;
 pub mod server;
 pub mod store;
 pub mod telemetry;
+pub mod test_prerequisite;

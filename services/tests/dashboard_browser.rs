@@ -6,8 +6,8 @@
 //! --demo` process on a temporary SQLite file, whose pages must show the
 //! numbers its JSON API reports.
 //!
-//! Without Chromium the test fails under `CI=true` and prints a skip notice
-//! otherwise (`apt-get install -y chromium chromium-driver`).
+//! Without Chromium the tests fail under `CI` and otherwise print a
+//! `SKIPPED` line on stderr (`apt-get install -y chromium chromium-driver`).
 
 use std::io::{BufRead, BufReader};
 use std::net::SocketAddr;
@@ -19,6 +19,7 @@ use std::time::{Duration, Instant};
 use hydrotwin_core::fatigue::{count_reversals, extract_reversals};
 use hydrotwin_service::dashboard::view_model::*;
 use hydrotwin_service::dashboard::{MemoryDashboardData, MemoryTenant, router};
+use hydrotwin_service::test_prerequisite;
 use serde_json::Value;
 
 const CHROMIUM: &str = "/usr/bin/chromium";
@@ -277,24 +278,22 @@ fn series_paths(dom: &str) -> Vec<&str> {
         .collect()
 }
 
-/// Whether Chromium is there; without it the test fails under `CI=true` and is skipped otherwise.
-fn chromium_available() -> bool {
-    if Path::new(CHROMIUM).exists() {
-        return true;
-    }
-    let message = format!("{CHROMIUM} is missing: apt-get install -y chromium chromium-driver");
-    if std::env::var("CI").is_ok_and(|v| v == "true") {
-        panic!("{message}");
-    }
-    eprintln!("skipping the browser test: {message}");
-    false
+/// Whether Chromium is there; without it the test fails under `CI` and
+/// otherwise prints a `SKIPPED` line and returns (see
+/// `hydrotwin_service::test_prerequisite`).
+fn chromium_available(test: &str) -> bool {
+    test_prerequisite::program_present(
+        &format!("dashboard_browser {test}"),
+        Path::new(CHROMIUM),
+        "apt-get install -y chromium chromium-driver; .ci/run installs it",
+    )
 }
 
 /// Fleet rows and links, chart paths on the asset page and the run's tables
 /// survive a real browser's parse; screenshots at 1280x900 and 390x844 (a phone).
 #[test]
 fn dashboard_renders_in_headless_chromium() {
-    if !chromium_available() {
+    if !chromium_available("dashboard_renders_in_headless_chromium") {
         return;
     }
     let addr = start_server();
@@ -509,7 +508,7 @@ fn worst(hot_spots: &[Value]) -> Option<&Value> {
 /// run summary's fits and stresses; screenshots as above (`real-*.png`).
 #[test]
 fn real_demo_service_dashboard_shows_the_api_figures() {
-    if !chromium_available() {
+    if !chromium_available("real_demo_service_dashboard_shows_the_api_figures") {
         return;
     }
     let server = DemoServer::start();

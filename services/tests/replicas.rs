@@ -19,6 +19,7 @@ use hydrotwin_core::twin::{self, CancelFlag, DutyCycle, RunOptions, RunOutput};
 use hydrotwin_service::jobs::{HYSTERESIS_MPA, Jobs, Metrics, RunLimits, RunOutcome, execute_run};
 use hydrotwin_service::store::{Lease, NewAsset, NewDutyCycle, RunStatus, Store, new_id};
 use hydrotwin_service::telemetry::{DutyCycleFile, read_table};
+use hydrotwin_service::test_prerequisite;
 use tokio::sync::watch;
 
 fn data(name: &str) -> PathBuf {
@@ -194,8 +195,7 @@ async fn two_pools_on_one_sqlite_file_run_each_upload_once_and_count_fatigue_in_
 /// fatigue count holds the asset's counter row lock).
 #[tokio::test(flavor = "multi_thread", worker_threads = 4)]
 async fn two_pools_on_one_postgres_database_run_each_upload_once_and_count_fatigue_in_time_order() {
-    let Ok(url) = std::env::var("HYDROTWIN_TEST_POSTGRES_URL") else {
-        println!("skipped: HYDROTWIN_TEST_POSTGRES_URL is not set");
+    let Some(url) = test_prerequisite::postgres_url("replicas two_pools_on_one_postgres_database") else {
         return;
     };
     two_pools_process_uploads_once(&fresh_postgres_database(&url).await).await;

@@ -15,6 +15,7 @@ use hydrotwin_core::machine::builtin;
 use hydrotwin_core::twin::{self, DriveMode, RunOptions, RunOutput};
 use hydrotwin_service::jobs::HYSTERESIS_MPA;
 use hydrotwin_service::telemetry::{DutyCycleFile, read_table};
+use hydrotwin_service::test_prerequisite;
 use serde_json::{Value, json};
 
 const BIN: &str = env!("CARGO_BIN_EXE_hydrotwin");
@@ -46,12 +47,10 @@ impl Drop for TempDir {
 
 /// A new, empty database on the PostgreSQL server of
 /// `HYDROTWIN_TEST_POSTGRES_URL` (each test its own, so tests stay
-/// independent); `None`, with a printed notice, when the variable is unset.
+/// independent); `None` when the variable is unset, after a `SKIPPED` line
+/// on stderr (a failure under `CI`, see `hydrotwin_service::test_prerequisite`).
 fn postgres_database(test: &str) -> Option<String> {
-    let Ok(url) = std::env::var("HYDROTWIN_TEST_POSTGRES_URL") else {
-        println!("skipped {test} on PostgreSQL: HYDROTWIN_TEST_POSTGRES_URL is not set");
-        return None;
-    };
+    let url = test_prerequisite::postgres_url(&format!("service_e2e {test} on PostgreSQL"))?;
     let (server, _) = url.rsplit_once('/').expect("a database URL ends in /NAME");
     let name = format!("hydrotwin_e2e_{test}_{}", hydrotwin_service::store::new_id());
     let runtime = tokio::runtime::Runtime::new().unwrap();

@@ -1,5 +1,6 @@
 //! Store tests on SQLite (always) and PostgreSQL (when
-//! `HYDROTWIN_TEST_POSTGRES_URL` names a database).
+//! `HYDROTWIN_TEST_POSTGRES_URL` names a database; without it one `SKIPPED`
+//! line says so, and under `CI` every store test fails).
 
 use hydrotwin_core::twin::{Channel, DutyCycle};
 
@@ -14,10 +15,34 @@ pub(super) async fn stores() -> Vec<(Store, Option<tempdir::TempDir>)> {
             .unwrap(),
         Some(dir),
     )];
-    if let Ok(url) = std::env::var("HYDROTWIN_TEST_POSTGRES_URL") {
+    if let Some(url) = postgres_url() {
         out.push((Store::open(&fresh_postgres_database(&url).await).await.unwrap(), None));
     }
     out
+}
+
+/// The PostgreSQL URL of the tests; without it the PostgreSQL half of the
+/// store tests is reported as not run, once per test process (a failure
+/// under `CI`).
+fn postgres_url() -> Option<String> {
+    static REPORTED: std::sync::Mutex<bool> = std::sync::Mutex::new(false);
+    if let Ok(url) = std::env::var(crate::test_prerequisite::POSTGRES_URL_VAR)
+        && !url.trim().is_empty()
+    {
+        return Some(url);
+    }
+    let mut reported = REPORTED.lock().unwrap_or_else(|e| e.into_inner());
+    if !*reported || crate::test_prerequisite::under_ci() {
+        *reported = true;
+        crate::test_prerequisite::not_run(
+            "the store tests on PostgreSQL (they ran on SQLite)",
+            &format!(
+                "need PostgreSQL: set {}=postgres://USER@HOST:PORT/DB (.ci/run starts a server)",
+                crate::test_prerequisite::POSTGRES_URL_VAR
+            ),
+        );
+    }
+    None
 }
 
 /// A new, empty database on the PostgreSQL server of `url` (so that tests
