@@ -72,5 +72,8 @@ fn cmm_lift_modes_are_a_neutral_equilibrium_family_a_leak_down_and_vibrations() 
     );
     let first = modes.iter().find(|m| m.kind == ModeKind::Oscillatory).unwrap();
     assert!((first.frequency_hz - 2.36).abs() < 0.01, "{first:?}");
-    assert_eq!(first.damping_ratio, 0.0, "{first:?}");
+    assert!(
+        first.damping_ratio == 0.0 && first.damping_ratio.is_sign_positive(),
+        "{first:?}"
+    );
 }

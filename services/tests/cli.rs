@@ -491,6 +491,30 @@ fn statics_and_modes_print_json() {
     );
 }
 
+/// `modes` of cmm-lift: its eigenvalue 0 is printed as kind `neutral` with
+/// no damping ratio and the unknowns it moves, nothing is `growing`, no
+/// damping ratio is negative, and the output says what the kinds mean.
+#[test]
+fn modes_name_the_neutral_mode_and_print_no_negative_damping() {
+    for machine in ["cmm-lift", "fig17-circuit"] {
+        let m = json(&hydrotwin(&["modes", "--machine", machine, "--count", "12"], None));
+        let modes = m["modes"].as_array().unwrap();
+        for mode in modes {
+            assert_ne!(mode["kind"], "growing", "{machine}: {mode}");
+            if mode["kind"] == "neutral" {
+                assert!(mode["damping_ratio"].is_null(), "{mode}");
+                assert!(!mode["carried_by"].as_array().unwrap().is_empty(), "{mode}");
+            } else {
+                let zeta = mode["damping_ratio"].as_f64().unwrap();
+                assert!((0.0..=1.0).contains(&zeta), "{machine}: {mode}");
+            }
+        }
+        assert!(m["note"].as_str().unwrap().contains("neutral"), "{m}");
+    }
+    let m = json(&hydrotwin(&["modes", "--machine", "cmm-lift", "--count", "3"], None));
+    assert_eq!(m["modes"][0]["kind"], "neutral", "{m}");
+}
+
 #[test]
 fn machines_lists_and_shows_builtins() {
     let o = hydrotwin(&["machines"], None);

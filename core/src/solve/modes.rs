@@ -279,7 +279,8 @@ pub fn linearized_spectrum(model: &Model, t: f64, u: &[f64], v: &[f64], a: &[f64
             };
             Mode {
                 frequency_hz: modulus / (2.0 * std::f64::consts::PI),
-                damping_ratio: -re / modulus,
+                // + 0.0 turns the -0.0 of an undamped mode into 0
+                damping_ratio: -re / modulus + 0.0,
                 eigenvalue_re: re,
                 eigenvalue_im: if oscillatory { l.im } else { 0.0 },
                 oscillatory,
