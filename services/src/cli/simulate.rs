@@ -14,7 +14,7 @@ use serde_json::json;
 
 use super::machine_arg::load_machine;
 use super::progress::TerminalProgress;
-use crate::recording::{RecordingData, RecordingOptions, UpAxis, save_rrd};
+use crate::recording::{RecordingData, RecordingOptions, RecordingProperties, UpAxis, save_rrd};
 use crate::telemetry::{DutyCycleFile, read_table};
 
 /// Arguments of `hydrotwin simulate`.
@@ -121,7 +121,10 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<String> {
                 .map_or(UpAxis::Y, UpAxis::from_gravity),
             ..RecordingOptions::default()
         };
-        let data = RecordingData::from_run(&machine.description.name, &output);
+        let mut data = RecordingData::from_run(&machine.description.name, &output);
+        data.properties = RecordingProperties::default()
+            .with("machine", machine.description.name.as_str())
+            .with("input", args.input.as_deref().unwrap_or("the machine's scenario"));
         save_rrd(std::path::Path::new(path), &data, &options).context("--rrd")?;
     }
 

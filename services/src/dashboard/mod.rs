@@ -30,6 +30,7 @@ pub mod view_model;
 mod tests;
 
 pub use asset_page::asset_page;
+pub use calendar::timestamp_of_unix_ms;
 pub use data_source::{DashboardData, DataSourceError};
 pub use escape::escape_html;
 pub use fleet_page::fleet_page;

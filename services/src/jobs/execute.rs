@@ -10,7 +10,7 @@ use hydrotwin_core::machine::Machine;
 use hydrotwin_core::twin::{self, CancelFlag, DutyCycle, RunError, RunOptions, RunOutput};
 
 use super::fatigue::{Finished, count_and_finish};
-use super::run_artifacts::RunArtifacts;
+use super::run_artifacts::{RunArtifacts, RunIdentity};
 use super::summary::RunSummary;
 use crate::machine_source::resolve_machine;
 use crate::store::{Lease, Store};
@@ -114,6 +114,14 @@ async fn simulate_and_store(
         .map_err(db)?
         .ok_or_else(|| format!("machine {} is not known", asset.fields.machine))?;
 
+    let identity = RunIdentity {
+        run_id: run_id.to_string(),
+        asset_id: asset.id.clone(),
+        serial: asset.fields.serial.clone(),
+        machine: asset.fields.machine.clone(),
+        duty_cycle_start_epoch_s: duty.start_s,
+    };
+
     stages.lap("load");
     let progress = Arc::new(AtomicU64::new(0f64.to_bits()));
     let reporter = {
@@ -164,10 +172,10 @@ async fn simulate_and_store(
     // the recording and sensor series are built on a blocking thread while
     // the stress series and summary are stored
     let artifacts = {
-        let (id, output) = (run_id.to_string(), output.clone());
+        let output = output.clone();
         tokio::task::spawn_blocking(move || {
             let started = Instant::now();
-            (RunArtifacts::of(&id, &machine, &duty, &output), started.elapsed())
+            (RunArtifacts::of(&identity, &machine, &duty, &output), started.elapsed())
         })
     };
 

@@ -13,6 +13,6 @@ pub use execute::{RunLimits, RunOutcome, execute_run};
 pub use fatigue::{
     Finished, HYSTERESIS_MPA, HotSpotLife, LIFE_WINDOW_HOURS, asset_life, count_and_finish, count_run_into_asset,
 };
-pub use run_artifacts::{RunArtifacts, recording_bytes, sensor_series};
+pub use run_artifacts::{RunArtifacts, RunIdentity, recording_bytes, sensor_series};
 pub use summary::{HotSpotSummary, RunSummary, SensorSummary};
 pub use worker::{DEFAULT_LEASE, Jobs, Metrics, RUN_BUCKETS_S};

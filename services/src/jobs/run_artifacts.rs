@@ -5,7 +5,7 @@
 use hydrotwin_core::machine::Machine;
 use hydrotwin_core::twin::{DutyCycle, RunOutput};
 
-use crate::recording::{RecordingData, RecordingOptions, UpAxis, to_bytes};
+use crate::recording::{RecordingData, RecordingOptions, RecordingProperties, UpAxis, to_bytes};
 use crate::store::{SensorSeries, Store, StoreError, put_recording_in, put_sensor_series_in};
 
 /// Sensor series and recording of one run.
@@ -66,11 +66,57 @@ pub fn sensor_series(machine: &Machine, duty: &DutyCycle, output: &RunOutput) ->
         .collect()
 }
 
+/// What a run is of: named in its recording and shown as its properties.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunIdentity {
+    pub run_id: String,
+    pub asset_id: String,
+    /// The asset's serial number.
+    pub serial: String,
+    /// The machine name the asset runs.
+    pub machine: String,
+    /// Start of the duty cycle, Unix epoch s.
+    pub duty_cycle_start_epoch_s: f64,
+}
+
+impl RunIdentity {
+    /// The recording's name, `MACHINE SERIAL, duty cycle START, run ID`.
+    pub fn recording_name(&self) -> String {
+        format!(
+            "{} {}, duty cycle {}, run {}",
+            self.machine,
+            self.serial,
+            self.duty_cycle_start(),
+            self.run_id
+        )
+    }
+
+    /// The duty cycle's start as an RFC 3339 UTC timestamp.
+    fn duty_cycle_start(&self) -> String {
+        crate::dashboard::timestamp_of_unix_ms((self.duty_cycle_start_epoch_s * 1e3).round() as i64)
+    }
+
+    /// Start time and properties of the recording: machine, asset, serial,
+    /// run id and duty-cycle start.
+    pub fn recording_properties(&self) -> RecordingProperties {
+        RecordingProperties {
+            start_epoch_s: Some(self.duty_cycle_start_epoch_s),
+            values: Vec::new(),
+        }
+        .with("machine", self.machine.as_str())
+        .with("asset_id", self.asset_id.as_str())
+        .with("serial", self.serial.as_str())
+        .with("run_id", self.run_id.as_str())
+        .with("duty_cycle_start", self.duty_cycle_start())
+    }
+}
+
 /// The run's recording: the machine's structure and series on the `time`
-/// timeline, recording id = run id, up against the machine's gravity.
-pub fn recording_bytes(run_id: &str, machine: &Machine, output: &RunOutput) -> Result<Vec<u8>, String> {
+/// timeline, recording id = run id, named after the machine, asset, duty
+/// cycle and run, with those as its properties; up against the machine's gravity.
+pub fn recording_bytes(run: &RunIdentity, machine: &Machine, output: &RunOutput) -> Result<Vec<u8>, String> {
     let options = RecordingOptions {
-        recording_id: Some(run_id.to_string()),
+        recording_id: Some(run.run_id.clone()),
         up_axis: machine
             .description
             .structure
@@ -78,16 +124,17 @@ pub fn recording_bytes(run_id: &str, machine: &Machine, output: &RunOutput) -> R
             .map_or(UpAxis::Y, UpAxis::from_gravity),
         ..RecordingOptions::default()
     };
-    let data = RecordingData::from_run(&machine.description.name, output);
-    to_bytes(&data, &options).map_err(|e| format!("recording of run {run_id}: {e}"))
+    let mut data = RecordingData::from_run(&run.recording_name(), output);
+    data.properties = run.recording_properties();
+    to_bytes(&data, &options).map_err(|e| format!("recording of run {}: {e}", run.run_id))
 }
 
 impl RunArtifacts {
     /// The artifacts of a finished simulation.
-    pub fn of(run_id: &str, machine: &Machine, duty: &DutyCycle, output: &RunOutput) -> Self {
+    pub fn of(run: &RunIdentity, machine: &Machine, duty: &DutyCycle, output: &RunOutput) -> Self {
         RunArtifacts {
             sensors: sensor_series(machine, duty, output),
-            recording: recording_bytes(run_id, machine, output),
+            recording: recording_bytes(run, machine, output),
         }
     }
 

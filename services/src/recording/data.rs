@@ -4,6 +4,7 @@
 //! events.
 
 use super::error::RecordingError;
+use super::properties::RecordingProperties;
 
 /// What a segment is; decides its entity path and its thickness.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -79,8 +80,11 @@ pub struct RecordedEvent {
 /// Everything a recording shows.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct RecordingData {
-    /// Recording name (the machine, the run).
+    /// Recording name, shown in the viewer's recording list (the machine,
+    /// the asset, the run).
     pub name: String,
+    /// Start time and named properties of the recording.
+    pub properties: RecordingProperties,
     /// Output times, s, strictly increasing.
     pub time_s: Vec<f64>,
     /// Structural node ids.

@@ -6,6 +6,7 @@ use hydrotwin_core::twin::{self, RunOutput};
 
 use super::data::{EventLevel, RecordedEvent, RecordedSegment, RecordingData, ScalarSeries, SegmentKind};
 use super::entity_paths;
+use super::properties::RecordingProperties;
 
 impl From<twin::SegmentKind> for SegmentKind {
     fn from(kind: twin::SegmentKind) -> Self {
@@ -43,7 +44,8 @@ fn element_stress(output: &RunOutput, element: &str) -> Option<Vec<f64>> {
 }
 
 impl RecordingData {
-    /// The recording of a run named `name` (machine or run id).
+    /// The recording of a run named `name` (machine or run id), without
+    /// properties (the caller knows the asset, run and duty cycle).
     pub fn from_run(name: &str, output: &RunOutput) -> Self {
         let structure = &output.structure;
         let segments = structure
@@ -79,6 +81,7 @@ impl RecordingData {
             .collect();
         Self {
             name: name.to_string(),
+            properties: RecordingProperties::default(),
             time_s: output.time_s.clone(),
             node_names: structure.node_names.clone(),
             positions_m: structure.positions_m.clone(),

@@ -15,6 +15,7 @@
 //! structure/nodes                                                         Points3D (labelled)
 //! pressures/…  flows/…  strokes/…  stress/…  forces/…  …                  Scalars
 //! events                                                                  TextLog
+//! __properties (name, start time), __properties/hydrotwin                 RecordingInfo, text properties
 //! ```
 
 mod colour_map;
@@ -23,6 +24,7 @@ pub mod entity_paths;
 mod error;
 mod from_run;
 mod options;
+mod properties;
 mod read;
 mod write;
 
@@ -30,6 +32,7 @@ pub use colour_map::{NO_STRESS_COLOUR, StressColourMap};
 pub use data::{EventLevel, RecordedEvent, RecordedSegment, RecordingData, ScalarSeries, SegmentKind};
 pub use error::RecordingError;
 pub use options::{RecordingOptions, UpAxis};
+pub use properties::{PROPERTIES_ENTITY, RecordingProperties};
 pub use read::{EntitySummary, RecordingSummary, decode_chunks, has_rrd_magic, read_summary};
 pub use write::{save_rrd, to_bytes, write_rrd};
 

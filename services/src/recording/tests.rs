@@ -1,8 +1,8 @@
 //! Recordings written and read back with Rerun's own decoder.
 
-use rerun::LineStrips3D;
-use rerun::components::{Color, LineStrip3D};
+use rerun::components::{Color, LineStrip3D, Name, Text, Timestamp};
 use rerun::log::Chunk;
+use rerun::{LineStrips3D, RecordingInfo};
 
 use hydrotwin_core::solve::SolveReport;
 use hydrotwin_core::twin::{self, HotSpotSeries, RunOutput, Series, StructureFrames};
@@ -29,6 +29,7 @@ fn sample() -> RecordingData {
         .collect();
     RecordingData {
         name: "sample".into(),
+        properties: RecordingProperties::default(),
         node_names: vec!["base".into(), "elbow".into(), "tip".into()],
         positions_m,
         segments: vec![
@@ -319,4 +320,75 @@ fn run_output_maps_quantities_hot_spots_and_events() {
     assert_eq!(data.segments[1].stress_pa, None);
     assert_eq!(data.events[0].level, EventLevel::Info);
     assert_eq!(data.events[0].time_s, 0.05);
+}
+
+/// The text values of the static component `component` of entity `path`
+/// (with its leading `/`), over every chunk.
+fn static_texts<C: rerun::Component>(
+    chunks: &[Chunk],
+    path: &str,
+    component: &str,
+    text: impl Fn(&C) -> String,
+) -> Vec<String> {
+    chunks
+        .iter()
+        .filter(|c| c.is_static() && c.entity_path().to_string() == path)
+        .flat_map(|c| {
+            c.component_descriptors()
+                .filter(|d| d.component.as_str() == component)
+                .map(|d| d.component)
+                .collect::<Vec<_>>()
+                .into_iter()
+                .flat_map(|id| {
+                    c.iter_component::<C>(id)
+                        .flat_map(|row| row.iter().map(&text).collect::<Vec<_>>())
+                        .collect::<Vec<_>>()
+                })
+        })
+        .collect()
+}
+
+/// The viewer's recording name, start time and properties come from
+/// `RecordingData::name` and `properties`, also with a recording id set
+/// (the service sets the run id, which stops Rerun's builder from sending
+/// any), as Rerun's own entities `__properties` (RecordingInfo) and
+/// `__properties/hydrotwin` (one text per property).
+#[test]
+fn recording_name_start_time_and_properties_are_logged() {
+    let mut data = sample();
+    data.name = "cmm-lift SN-1, duty cycle 2026-01-05T06:00:00Z, run r-1".into();
+    data.properties = RecordingProperties {
+        start_epoch_s: Some(1_767_592_800.0),
+        values: Vec::new(),
+    }
+    .with("machine", "cmm-lift")
+    .with("run_id", "r-1");
+    let options = RecordingOptions {
+        recording_id: Some("r-1".into()),
+        ..RecordingOptions::default()
+    };
+    let chunks = decode_chunks(&to_bytes(&data, &options).unwrap()).unwrap();
+    let names = static_texts::<Name>(
+        &chunks,
+        "/__properties",
+        RecordingInfo::descriptor_name().component.as_str(),
+        |n| n.as_str().to_string(),
+    );
+    assert_eq!(names, vec![data.name.clone()]);
+    let starts = static_texts::<Timestamp>(
+        &chunks,
+        "/__properties",
+        RecordingInfo::descriptor_start_time().component.as_str(),
+        |t| t.0.0.to_string(),
+    );
+    assert_eq!(starts, vec!["1767592800000000000".to_string()]);
+    let entity = format!("/__properties/{PROPERTIES_ENTITY}");
+    assert_eq!(
+        static_texts::<Text>(&chunks, &entity, "machine", |t| t.as_str().to_string()),
+        vec!["cmm-lift"]
+    );
+    assert_eq!(
+        static_texts::<Text>(&chunks, &entity, "run_id", |t| t.as_str().to_string()),
+        vec!["r-1"]
+    );
 }

@@ -5,14 +5,18 @@
 use std::io::Write;
 use std::path::Path;
 
-use rerun::components::{Color, LineStrip3D, Radius, TextLogLevel};
-use rerun::{LineStrips3D, Points3D, RecordingStream, RecordingStreamBuilder, Scalars, TextLog, ViewCoordinates};
+use rerun::components::{Color, LineStrip3D, Radius, Text, TextLogLevel, Timestamp};
+use rerun::datatypes::TimeInt;
+use rerun::{
+    AnyValues, LineStrips3D, Points3D, RecordingStream, RecordingStreamBuilder, Scalars, TextLog, ViewCoordinates,
+};
 
 use super::colour_map::{NO_STRESS_COLOUR, StressColourMap};
 use super::data::{EventLevel, RecordedSegment, RecordingData, SegmentKind};
 use super::entity_paths;
 use super::error::RecordingError;
 use super::options::{RecordingOptions, UpAxis};
+use super::properties::PROPERTIES_ENTITY;
 
 fn rerun_error(e: impl std::fmt::Display) -> RecordingError {
     RecordingError::Rerun(e.to_string())
@@ -134,6 +138,31 @@ fn log_events(rec: &RecordingStream, data: &RecordingData) -> Result<(), Recordi
         .map_err(rerun_error)
 }
 
+/// The recording's name, its start time (the duty cycle's start) and its
+/// named properties (one text component each under `__properties/hydrotwin`).
+fn log_properties(rec: &RecordingStream, data: &RecordingData) -> Result<(), RecordingError> {
+    if !data.name.is_empty() {
+        rec.send_recording_name(data.name.as_str()).map_err(rerun_error)?;
+    }
+    if let Some(start) = data.properties.start_epoch_s {
+        let nanos = (start * 1e9).round() as i64;
+        rec.send_recording_start_time(Timestamp(TimeInt(nanos)))
+            .map_err(rerun_error)?;
+    }
+    if data.properties.values.is_empty() {
+        return Ok(());
+    }
+    let mut values = AnyValues::default();
+    for (name, value) in &data.properties.values {
+        let field = rerun::ComponentIdentifier::try_new(name).map_err(|e| RecordingError::Invalid {
+            field: "properties".into(),
+            message: format!("property name {name:?}: {e}"),
+        })?;
+        values = values.with_component::<Text>(field, [value.as_str()]);
+    }
+    rec.send_property(PROPERTIES_ENTITY, &values).map_err(rerun_error)
+}
+
 /// Logs the whole recording into `rec`.
 fn log_recording(
     rec: &RecordingStream,
@@ -160,16 +189,19 @@ fn log_recording(
 /// The recording as the bytes of an `.rrd` file.
 pub fn to_bytes(data: &RecordingData, options: &RecordingOptions) -> Result<Vec<u8>, RecordingError> {
     data.validate()?;
+    // the builder sends no properties once a recording id is set, so the
+    // name and start time are always logged explicitly (log_properties)
     let mut builder =
         RecordingStreamBuilder::new(rerun::ApplicationId::new_or_unknown(options.application_id.as_str()))
             .enabled(true)
-            .recording_name(data.name.clone());
+            .send_properties(false);
     if let Some(id) = &options.recording_id {
         builder = builder.recording_id(id.clone());
     }
     let (rec, storage) = builder.memory().map_err(rerun_error)?;
     rec.set_log_tick_enabled(false);
     rec.set_log_time_enabled(false);
+    log_properties(&rec, data)?;
     log_recording(&rec, data, options)?;
     storage.drain_as_bytes().map_err(rerun_error)
 }
