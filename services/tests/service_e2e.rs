@@ -997,7 +997,8 @@ fn recording_of_a_queued_run_is_not_available() {
 /// The built-in machines whose demo asset runs its family's recorded duty cycle.
 const DEMO_MACHINES: &[&str] = &["cmm-lift", "hooklift", "hooklift-reduced", "forwarder-loader"];
 
-/// `serve --demo` prints its address and a demo key; with that key the API
+/// `serve --demo` prints its address, a demo key and the dashboard link
+/// with the key; with that key the API
 /// lists one asset per built-in machine, each of the cmm-lift, hooklift,
 /// hooklift-reduced and forwarder-loader assets has its recorded duty cycle,
 /// every demo run finishes, and a
@@ -1006,13 +1007,18 @@ const DEMO_MACHINES: &[&str] = &["cmm-lift", "hooklift", "hooklift-reduced", "fo
 #[test]
 fn serve_demo_prints_its_key_and_finishes_the_demo_runs() {
     let dir = TempDir::new("demo");
-    let (server, printed) = Server::start_printing(&dir.database(), &["--demo"], 2);
+    let (server, printed) = Server::start_printing(&dir.database(), &["--demo"], 4);
     assert!(server.base.starts_with("http://127.0.0.1:"), "{printed:?}");
     let key = printed[1]
         .strip_prefix("demo tenant key: ")
         .unwrap_or_else(|| panic!("no key line: {printed:?}"))
         .to_string();
     assert!(key.starts_with("ht_") && key.len() == 67, "{key}");
+    assert_eq!(
+        printed[3],
+        format!("dashboard: {}/?key={key}", server.base),
+        "{printed:?}"
+    );
     let (status, assets) = get(&server, "/api/v1/assets", &key);
     assert_eq!(status, 200, "{assets}");
     let assets = assets.as_array().unwrap().clone();

@@ -80,7 +80,8 @@ pub fn run(args: &ServeArgs) -> anyhow::Result<String> {
     Ok("stopped".into())
 }
 
-/// Prints where the service listens (and the demo key) in one write: a reader
+/// Prints where the service listens (and the demo key, a curl call with it and
+/// the dashboard link that logs in with it) in one write: a reader
 /// that closes stdout after the lines it wants (a test harness, `| head -1`)
 /// must not take the service down with a broken pipe.
 fn print_banner(
@@ -94,7 +95,30 @@ fn print_banner(
         banner.push_str(&format!(
             "try: curl -H 'Authorization: Bearer {key}' http://{addr}/api/v1/assets\n"
         ));
+        banner.push_str(&format!("dashboard: http://{addr}/?key={key}\n"));
     }
     out.write_all(banner.as_bytes())?;
     out.flush()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The demo banner ends in the dashboard link carrying the key; without
+    /// a demo only the address is printed.
+    #[test]
+    fn the_demo_banner_links_the_dashboard_with_its_key() {
+        let addr: std::net::SocketAddr = "127.0.0.1:8080".parse().unwrap();
+        let mut out = Vec::new();
+        print_banner(&mut out, addr, Some("ht_k")).unwrap();
+        let text = String::from_utf8(out).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines[0], "listening on http://127.0.0.1:8080");
+        assert_eq!(lines[1], "demo tenant key: ht_k");
+        assert_eq!(lines[3], "dashboard: http://127.0.0.1:8080/?key=ht_k");
+        let mut out = Vec::new();
+        print_banner(&mut out, addr, None).unwrap();
+        assert_eq!(String::from_utf8(out).unwrap(), "listening on http://127.0.0.1:8080\n");
+    }
 }
