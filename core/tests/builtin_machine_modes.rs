@@ -6,10 +6,9 @@
 //! entries up to 4.6e14, not motion of the machine.
 //!
 //! What is left below the frequencies of interest is named for what it is:
-//! cmm-lift's eigenvalue 0 (a family of equilibria: the boom held by the
-//! stuck LuGre bristle, `dz/dt = v` at rest, with the oil trapped in the
-//! closed chambers) is neutral, and its chamber leak-down (time constant
-//! about 4.6 h) decays.
+//! cmm-lift's eigenvalue 0 (a family of equilibria: boom displacements at
+//! unchanged chamber pressures, the oil in the closed chambers conserved)
+//! is neutral, and its chamber leak-down (time constant about 4.6 h) decays.
 
 use hydrotwin_core::machine::builtin;
 use hydrotwin_core::solve::modes::{ModeKind, Spectrum, linearized_spectrum};
