@@ -15,6 +15,7 @@ use hydrotwin_core::machine::builtin;
 use hydrotwin_core::twin::{self, DriveMode, RunOptions, RunOutput};
 use hydrotwin_service::jobs::HYSTERESIS_MPA;
 use hydrotwin_service::telemetry::{DutyCycleFile, read_table};
+use hydrotwin_service::test_prerequisite;
 use serde_json::{Value, json};
 
 const BIN: &str = env!("CARGO_BIN_EXE_hydrotwin");
@@ -46,12 +47,10 @@ impl Drop for TempDir {
 
 /// A new, empty database on the PostgreSQL server of
 /// `HYDROTWIN_TEST_POSTGRES_URL` (each test its own, so tests stay
-/// independent); `None`, with a printed notice, when the variable is unset.
+/// independent); `None` when the variable is unset, after a `SKIPPED` line
+/// on stderr (a failure under `CI`, see `hydrotwin_service::test_prerequisite`).
 fn postgres_database(test: &str) -> Option<String> {
-    let Ok(url) = std::env::var("HYDROTWIN_TEST_POSTGRES_URL") else {
-        println!("skipped {test} on PostgreSQL: HYDROTWIN_TEST_POSTGRES_URL is not set");
-        return None;
-    };
+    let url = test_prerequisite::postgres_url(&format!("service_e2e {test} on PostgreSQL"))?;
     let (server, _) = url.rsplit_once('/').expect("a database URL ends in /NAME");
     let name = format!("hydrotwin_e2e_{test}_{}", hydrotwin_service::store::new_id());
     let runtime = tokio::runtime::Runtime::new().unwrap();
@@ -998,7 +997,8 @@ fn recording_of_a_queued_run_is_not_available() {
 /// The built-in machines whose demo asset runs its family's recorded duty cycle.
 const DEMO_MACHINES: &[&str] = &["cmm-lift", "hooklift", "hooklift-reduced", "forwarder-loader"];
 
-/// `serve --demo` prints its address and a demo key; with that key the API
+/// `serve --demo` prints its address, a demo key and the dashboard link
+/// with the key; with that key the API
 /// lists one asset per built-in machine, each of the cmm-lift, hooklift,
 /// hooklift-reduced and forwarder-loader assets has its recorded duty cycle,
 /// every demo run finishes, and a
@@ -1007,13 +1007,18 @@ const DEMO_MACHINES: &[&str] = &["cmm-lift", "hooklift", "hooklift-reduced", "fo
 #[test]
 fn serve_demo_prints_its_key_and_finishes_the_demo_runs() {
     let dir = TempDir::new("demo");
-    let (server, printed) = Server::start_printing(&dir.database(), &["--demo"], 2);
+    let (server, printed) = Server::start_printing(&dir.database(), &["--demo"], 4);
     assert!(server.base.starts_with("http://127.0.0.1:"), "{printed:?}");
     let key = printed[1]
         .strip_prefix("demo tenant key: ")
         .unwrap_or_else(|| panic!("no key line: {printed:?}"))
         .to_string();
     assert!(key.starts_with("ht_") && key.len() == 67, "{key}");
+    assert_eq!(
+        printed[3],
+        format!("dashboard: {}/?key={key}", server.base),
+        "{printed:?}"
+    );
     let (status, assets) = get(&server, "/api/v1/assets", &key);
     assert_eq!(status, 200, "{assets}");
     let assets = assets.as_array().unwrap().clone();
