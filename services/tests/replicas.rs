@@ -205,7 +205,9 @@ async fn two_pools_on_one_postgres_database_run_each_upload_once_and_count_fatig
 /// replica's expiry sweep would, then claimed by a second worker) stops its
 /// simulation at the next lease renewal instead of running the duty cycle to
 /// its end: `execute_run` answers `Cancelled` at a simulation time well
-/// before the 20 s end, keeps nothing, and the second worker's attempt is
+/// before the 60 s end (the first progress report comes after 250 ms, some
+/// 10 s of simulated time at the test profile's speed, the next renewal
+/// within 100 ms after the loss), keeps nothing, and the second worker's attempt is
 /// the only one counted (one damage point per hot spot, equal to one count
 /// of the duty cycle).
 #[tokio::test(flavor = "multi_thread", worker_threads = 4)]
@@ -230,11 +232,8 @@ async fn a_lost_lease_stops_the_simulation_and_only_the_new_holder_counts() {
         )
         .await
         .unwrap();
-    // the first 20 s of the 60 s duty cycle
-    let mut recorded = duty(&data("cmm-lift-duty-60s.csv"));
-    let n = recorded.time_s.iter().take_while(|t| **t <= 20.0).count();
-    recorded.time_s.truncate(n);
-    recorded.channels.iter_mut().for_each(|c| c.values.truncate(n));
+    // the whole 60 s duty cycle
+    let recorded = duty(&data("cmm-lift-duty-60s.csv"));
     let (run, _) = store
         .accept_duty_cycle(&NewDutyCycle {
             tenant: &tenant.id,
@@ -272,7 +271,7 @@ async fn a_lost_lease_stops_the_simulation_and_only_the_new_holder_counts() {
     );
 
     match attempt.await.unwrap() {
-        RunOutcome::Cancelled { t_s } => assert!(t_s > 0.0 && t_s < 10.0, "stopped at t = {t_s} s of 20 s"),
+        RunOutcome::Cancelled { t_s } => assert!(t_s > 0.0 && t_s < 45.0, "stopped at t = {t_s} s of 60 s"),
         other => panic!("the first worker should stop early, got {other:?}"),
     }
     assert_eq!(

@@ -578,9 +578,9 @@ fn killed_mid_run_completes_exactly_once_on(db: &str) {
     let key = create_key(db, "acme");
     let server = Server::start(db, &["--lease-s", "1"]);
     let asset = create_asset(&server, &key, "cmm-lift");
-    // long enough to be seen running (6 s can finish between two polls):
-    // the first 20 s of the 60 s duty cycle
-    let csv = prefix_csv(&data("cmm-lift-duty-60s.csv"), 20.0);
+    // long enough to be seen running (20 s can finish between two polls at
+    // the test profile's 40 times real time): the whole 60 s duty cycle
+    let csv = std::fs::read(data("cmm-lift-duty-60s.csv")).unwrap();
     let run = post_until_running(&server, &key, &asset, csv.clone());
     server.kill9();
     let runtime = tokio::runtime::Runtime::new().unwrap();
@@ -630,7 +630,7 @@ fn killed_mid_run_completes_exactly_once_on(db: &str) {
 
 /// Graceful shutdown (SIGTERM) with a run in flight: the service stops the
 /// simulation within one output row instead of finishing it (its log names
-/// the simulation time it stopped at, well before the duty cycle's 20 s
+/// the simulation time it stopped at, well before the duty cycle's 60 s
 /// end), keeps nothing of the attempt, queues the run again and exits with
 /// success; a restart runs it to done, counted once.
 #[test]
@@ -642,7 +642,7 @@ fn graceful_shutdown_stops_the_run_in_flight_and_queues_it_again() {
     let log = std::fs::File::create(&log_path).unwrap();
     let (server, _) = Server::start_with_log(&db, &[], 1, Stdio::from(log));
     let asset = create_asset(&server, &key, "cmm-lift");
-    let csv = prefix_csv(&data("cmm-lift-duty-60s.csv"), 20.0);
+    let csv = std::fs::read(data("cmm-lift-duty-60s.csv")).unwrap();
     let run = post_until_running(&server, &key, &asset, csv);
     let exit = server.terminate();
     assert!(exit.success(), "graceful shutdown exits with success: {exit}");
@@ -656,7 +656,7 @@ fn graceful_shutdown_stops_the_run_in_flight_and_queues_it_again() {
         .map(|(_, rest)| rest.split_whitespace().next().unwrap_or(""))
         .and_then(|v| v.parse().ok())
         .unwrap_or_else(|| panic!("no t_s in {line:?}"));
-    assert!(t_s > 0.0 && t_s < 10.0, "stopped at t = {t_s} s of 20 s");
+    assert!(t_s > 0.0 && t_s < 45.0, "stopped at t = {t_s} s of 60 s");
     assert!(log.contains("runs in flight are queued again"), "{log}");
 
     let runtime = tokio::runtime::Runtime::new().unwrap();
@@ -734,22 +734,6 @@ fn a_closed_stdout_does_not_stop_the_service() {
     let exit = server.terminate();
     assert!(exit.success(), "exit {exit}:\n{}", log());
     assert!(log().contains("could not be printed on stdout"), "{}", log());
-}
-
-/// The first `seconds` of a recorded duty cycle (epoch time column `t`).
-fn prefix_csv(file: &Path, seconds: f64) -> Vec<u8> {
-    let text = std::fs::read_to_string(file).unwrap();
-    let mut lines = text.lines();
-    let mut out = format!("{}\n", lines.next().unwrap());
-    let mut t0 = None;
-    for line in lines {
-        let t: f64 = line.split_once(',').unwrap().0.parse().unwrap();
-        if t - *t0.get_or_insert(t) < seconds {
-            out.push_str(line);
-            out.push('\n');
-        }
-    }
-    out.into_bytes()
 }
 
 /// A recorded duty cycle with its epoch time column `t` moved by `offset_s`.
