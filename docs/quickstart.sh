@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The README's walk through the service, from a key to a remaining life: a
-# key for tenant acme, a cmm-lift asset, one recorded duty cycle uploaded,
+# key for tenant acme, a cmm-lift asset, a minute of recorded work uploaded,
 # the run polled until it is done, the remaining life of each hot spot and
 # the dashboard link.
 #
@@ -36,8 +36,9 @@ ASSET=$(api -H 'Content-Type: application/json' \
   -d '{"machine":"cmm-lift","serial":"SN-1","commissioned":"2025-03-01","hours_per_day":8}' \
   "$URL/api/v1/assets" | jq -r .id)
 
-# 3. Its telemetry of one lift (1.5 s); 202 and the id of the run simulating it.
-RUN=$(api -H 'Content-Type: text/csv' --data-binary @tests/data/cmm-lift-duty-1.csv \
+# 3. A minute of its telemetry (ten lifts of 0-120 % of the rated cassette);
+#    202 and the id of the run simulating it.
+RUN=$(api -H 'Content-Type: text/csv' --data-binary @tests/data/cmm-lift-work-60s.csv \
   "$URL/api/v1/assets/$ASSET/duty-cycles" | jq -r .run_id)
 
 # 4. The run goes queued, running, then done (or failed, with a message).
