@@ -5,6 +5,14 @@
 //! the plain run of the same telemetry at the file's payload (baseline, same
 //! run). Target (issue "The twin follows the real machine"): at most 1.5x.
 //! Also times the estimation alone (the force balance and the least squares).
+//!
+//! One run (test profile, `cargo bench --profile dev`, shared 2-core machine,
+//! criterion medians of 10): plain run 1.682 s, run with estimation 2.404 s
+//! (1.43x; the run itself takes 16 970 steps against 10 380, the pick-ups
+//! and set-downs of the eight lifts and the two empty cycles ringing at the
+//! empty arm's higher frequencies), estimation alone 0.260 s (0.15x). With
+//! the structure solved at every 20 ms block instead of every 0.1 s the
+//! estimation alone took 1.74 s against a 1.96 s plain run.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use hydrotwin_core::machine::builtin;

@@ -338,8 +338,8 @@ fn dashboard_renders_in_headless_chromium() {
     let asset = dump_dom(&profile, &format!("{base}/assets/asset-0"));
     assert_eq!(
         asset.matches("<svg").count(),
-        4,
-        "damage, stress, rainflow, comparison charts"
+        5,
+        "damage, payload per lift, stress, rainflow, comparison charts"
     );
     let paths = series_paths(&asset);
     // Two damage histories, one stress series, measured and model pressure.
@@ -571,10 +571,11 @@ fn real_demo_service_dashboard_shows_the_api_figures() {
         assert!(asset.contains(&percent(spot["damage"].as_f64().expect("damage"))));
     }
     let sensors = summary["sensors"].as_array().expect("sensors");
+    let payload_chart = usize::from(!summary["payloads"].as_array().expect("payloads").is_empty());
     assert_eq!(
         asset.matches("<svg").count(),
-        3 + sensors.len(),
-        "damage, stress, rainflow and one comparison per sensor"
+        3 + payload_chart + sensors.len(),
+        "damage, payload per lift (for a machine with payloads), stress, rainflow and one comparison per sensor"
     );
     assert!(asset.contains(r#"class="bar""#) && !asset.contains("NaN"));
     assert!(series_paths(&asset).len() >= summary["hot_spots"].as_array().expect("spots").len() + 2 * sensors.len());

@@ -37,6 +37,10 @@ pub struct SimulateArgs {
     /// Comma-separated output columns (default: all; an unknown name lists them).
     #[arg(long, value_delimiter = ',')]
     pub outputs: Option<Vec<String>>,
+    /// Keep the machine file's payloads instead of estimating their lifts
+    /// from the chamber pressures and strokes of `--input`.
+    #[arg(long)]
+    pub payload_from_file: bool,
     /// Also write a Rerun recording of the run (deformed structure, cylinders,
     /// pressures, flows, strokes, stresses, valve events); open it with `rerun RUN.rrd`.
     #[arg(long)]
@@ -56,6 +60,9 @@ fn hot_spot_column(id: &str) -> String {
 /// Runs the command.
 pub fn run(args: &SimulateArgs) -> anyhow::Result<String> {
     let mut machine = load_machine(&args.machine)?;
+    if args.payload_from_file {
+        machine.payloads.iter_mut().for_each(|p| p.estimate = false);
+    }
     let duty = args.input.as_deref().map(read_duty_cycle).transpose()?;
     // columns: every quantity, then every hot-spot stress (MPa)
     let mut names: Vec<String> = machine.quantities.iter().map(|q| q.name.clone()).collect();

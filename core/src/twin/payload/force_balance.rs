@@ -18,7 +18,8 @@
 //!
 //! Samples are block means of the duty cycle over [`BLOCK_S`] (noise falls
 //! with the square root of the samples in a block); a block where a
-//! needed channel has no valid sample is left out.
+//! needed channel has no valid sample is left out. The structure is solved
+//! every fifth block and the needed forces interpolated between.
 
 use crate::machine::{BuildOptions, CylinderModel, Machine, MachinePayload};
 use crate::model::{Interpolation, Signal, SignalId};
@@ -31,6 +32,26 @@ use super::segments::ForceSample;
 
 /// Length of the blocks the samples are averaged over, s.
 pub const BLOCK_S: f64 = 0.02;
+
+/// Blocks between two static solutions of the structure (0.1 s): the
+/// needed forces follow the configuration, which moves little in that
+/// time, and are interpolated linearly between these knots.
+const KNOT_BLOCKS: usize = 5;
+
+/// The forces at `t`, linearly between the knots' (`knots` increasing).
+fn at_time(knots: &[f64], forces: &[Vec<f64>], t: f64) -> Vec<f64> {
+    let k = knots.partition_point(|&x| x <= t).clamp(1, knots.len().max(2) - 1);
+    if knots.len() < 2 {
+        return forces[0].clone();
+    }
+    let (t0, t1) = (knots[k - 1], knots[k]);
+    let w = ((t - t0) / (t1 - t0)).clamp(0.0, 1.0);
+    forces[k - 1]
+        .iter()
+        .zip(&forces[k])
+        .map(|(a, b)| a + w * (b - a))
+        .collect()
+}
 
 /// What the force balance needs of one cylinder.
 #[derive(Clone, Debug, PartialEq)]
@@ -192,11 +213,23 @@ pub(super) fn force_samples(
         },
         ..StaticOptions::default()
     };
+    // statics at knots every KNOT_BLOCKS blocks (and the last block),
+    // interpolated linearly in time to the blocks between
+    let knots: Vec<f64> = (0..times.len())
+        .step_by(KNOT_BLOCKS)
+        .chain(std::iter::once(times.len() - 1))
+        .map(|i| times[i])
+        .fold(Vec::new(), |mut v, t| {
+            if v.last() != Some(&t) {
+                v.push(t);
+            }
+            v
+        });
     let mut sweep = |mass: f64| -> Result<Vec<Vec<f64>>, PayloadError> {
         rods.model.signals.set(mass_signal, Signal::constant(mass));
-        let start = State::at_rest(times[0], rods.initial.u.clone());
-        let mut forces = Vec::with_capacity(times.len());
-        solve_static(&rods.model, &start, &times, &options, |s| {
+        let start = State::at_rest(knots[0], rods.initial.u.clone());
+        let mut forces = Vec::with_capacity(knots.len());
+        solve_static(&rods.model, &start, &knots, &options, |s| {
             forces.push(
                 elements
                     .iter()
@@ -205,7 +238,7 @@ pub(super) fn force_samples(
             );
         })
         .map_err(|e| PayloadError::Statics(e.to_string()))?;
-        Ok(forces)
+        Ok(times.iter().map(|&t| at_time(&knots, &forces, t)).collect())
     };
     let empty = sweep(0.0)?;
     let rated = sweep(payload.rated_mass_kg)?;
