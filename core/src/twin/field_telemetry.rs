@@ -20,6 +20,7 @@ use crate::units::{Dimension, Unit};
 
 use super::duty_cycle::{Channel, DutyCycle};
 use super::output::RunOutput;
+use super::sensor_fit::interpolate;
 
 /// How the logger and its sensors spoil the truth.
 #[derive(Clone, Debug, PartialEq)]
@@ -54,18 +55,6 @@ impl Default for SensorModel {
             seed: 1,
         }
     }
-}
-
-fn interpolate(times: &[f64], values: &[f64], t: f64) -> f64 {
-    let k = times.partition_point(|&x| x <= t);
-    if k == 0 {
-        return values[0];
-    }
-    if k >= times.len() {
-        return values[times.len() - 1];
-    }
-    let (t0, t1) = (times[k - 1], times[k]);
-    values[k - 1] + (values[k] - values[k - 1]) * (t - t0) / (t1 - t0)
 }
 
 /// A standard normal draw (Box-Muller).

@@ -68,7 +68,7 @@ pub use initial_state::{INITIAL_RESIDUAL_LIMIT, InitialState, InitialStateError,
 pub use options::{RunOptions, RunProgress};
 pub use output::{HotSpotSeries, RunOutput, SensorFit, Series};
 pub use run::run;
-pub use sensor_fit::{FIT_RANGE_SHARE, noise_sd, sensor_fits};
+pub use sensor_fit::{FIT_RANGE_SHARE, interpolate, noise_sd, sensor_fits};
 pub use settings::transient_options;
 pub use structure_frames::{Segment, SegmentKind, StructureFrames};
 

@@ -19,8 +19,10 @@ use crate::machine::Machine;
 use super::duty_cycle::DutyCycle;
 use super::output::{SensorFit, Series};
 
-/// Linear interpolation of `(times, values)` at `t` (inside the range).
-fn interpolate(times: &[f64], values: &[f64], t: f64) -> f64 {
+/// Linear interpolation of `(times, values)` at `t`, held constant outside
+/// the range (how a model series is compared with samples between its
+/// output rows).
+pub fn interpolate(times: &[f64], values: &[f64], t: f64) -> f64 {
     let k = times.partition_point(|&x| x <= t);
     if k == 0 {
         return values[0];

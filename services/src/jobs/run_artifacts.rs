@@ -3,7 +3,7 @@
 //! Rerun recording.
 
 use hydrotwin_core::machine::Machine;
-use hydrotwin_core::twin::{DutyCycle, RunOutput};
+use hydrotwin_core::twin::{DutyCycle, RunOutput, interpolate};
 
 use crate::recording::{RecordingData, RecordingOptions, RecordingProperties, UpAxis, to_bytes};
 use crate::store::{SensorSeries, Store, StoreError, put_recording_in, put_sensor_series_in};
@@ -14,20 +14,6 @@ pub struct RunArtifacts {
     pub sensors: Vec<SensorSeries>,
     /// The `.rrd` bytes, or why they could not be written.
     pub recording: Result<Vec<u8>, String>,
-}
-
-/// Linear interpolation of `(times, values)` at `t`, held constant outside
-/// the range (the interpolation of the core's sensor fit).
-fn interpolate(times: &[f64], values: &[f64], t: f64) -> f64 {
-    let k = times.partition_point(|&x| x <= t);
-    if k == 0 {
-        return values[0];
-    }
-    if k >= times.len() {
-        return values[times.len() - 1];
-    }
-    let (t0, t1) = (times[k - 1], times[k]);
-    values[k - 1] + (values[k] - values[k - 1]) * (t - t0) / (t1 - t0)
 }
 
 /// For every sensor whose channel the duty cycle has: the measured samples
