@@ -342,8 +342,9 @@ fn dashboard_renders_in_headless_chromium() {
         "damage, payload per lift, stress, rainflow, comparison charts"
     );
     let paths = series_paths(&asset);
-    // Two damage histories, one stress series, measured and model pressure.
-    assert_eq!(paths.len(), 5, "{paths:?}");
+    // Two damage histories, the payload per lift, one stress series,
+    // measured and model pressure.
+    assert_eq!(paths.len(), 6, "{paths:?}");
     assert!(paths.iter().all(|d| d.starts_with('M') && d.contains('L')));
     assert!(asset.contains(r#"class="band""#) && asset.contains(r#"class="bar""#));
     assert!(!asset.contains("NaN"));

@@ -193,9 +193,11 @@ fn comparison_chart(comparison: &SensorComparison) -> String {
     .render()
 }
 
-/// Payload per lift over time, against the rated payload.
+/// Payload per lift in time order (lift number: lifts of one duty cycle
+/// come seconds apart, of different duty cycles days apart), against the
+/// rated payload.
 fn lift_chart(view: &AssetView) -> String {
-    let x: Vec<f64> = view.lifts.iter().map(|l| l.time_unix_s).collect();
+    let x: Vec<f64> = (1..=view.lifts.len()).map(|k| k as f64).collect();
     let y: Vec<f64> = view.lifts.iter().map(|l| l.mass_kg).collect();
     let lower: Vec<f64> = view
         .lifts
@@ -210,9 +212,9 @@ fn lift_chart(view: &AssetView) -> String {
     LineChart {
         title: "Payload per lift",
         x_axis: Axis {
-            label: "picked up",
-            unit: "date",
-            ticks: TickFormat::Date,
+            label: "lift, in time order",
+            unit: "no.",
+            ticks: TickFormat::Number,
         },
         y_axis: Axis {
             label: "payload",
