@@ -14,6 +14,7 @@ use serde_json::json;
 
 use super::machine_arg::load_machine;
 use super::progress::TerminalProgress;
+use crate::jobs::PayloadSummary;
 use crate::recording::{RecordingData, RecordingOptions, RecordingProperties, UpAxis, save_rrd};
 use crate::telemetry::{DutyCycleFile, read_table};
 
@@ -163,34 +164,11 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<String> {
             "noise_sd": f.noise_sd,
             "follows": f.follows,
         })).collect::<Vec<_>>(),
-        "payloads": output.payloads.iter().map(payload_json).collect::<Vec<_>>(),
+        "payloads": output.payloads.iter().map(PayloadSummary::of).collect::<Vec<_>>(),
         "drive_modes": output.drive_modes.iter().map(|(id, m)| (id.clone(), json!(format!("{m:?}").to_lowercase())))
             .collect::<serde_json::Map<_, _>>(),
         "events": output.events.iter().map(|(t, e)| json!({"time_s": t, "event": e})).collect::<Vec<_>>(),
         "out": args.out,
         "rrd": args.rrd,
     }))?)
-}
-
-/// A payload's source and lifts as the summary shows them.
-fn payload_json(p: &hydrotwin_core::twin::payload::PayloadReport) -> serde_json::Value {
-    use hydrotwin_core::twin::payload::PayloadSource;
-    let (source, detail) = match &p.source {
-        PayloadSource::Estimated => ("estimated", String::new()),
-        PayloadSource::LoadCell { channel } => ("load_cell", channel.clone()),
-        PayloadSource::File { reason } => ("file", reason.clone()),
-    };
-    json!({
-        "payload": p.payload,
-        "rated_mass_kg": p.rated_mass_kg,
-        "source": source,
-        "detail": detail,
-        "lifts": p.lifts.iter().map(|l| json!({
-            "pick_up_s": l.pick_up_s,
-            "set_down_s": l.set_down_s,
-            "mass_kg": l.mass_kg,
-            "standard_error_kg": l.standard_error_kg,
-            "flag": l.flag,
-        })).collect::<Vec<_>>(),
-    })
 }

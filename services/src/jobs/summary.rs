@@ -147,33 +147,36 @@ impl RunSummary {
                 })
                 .collect(),
             hot_spots,
-            payloads: output.payloads.iter().map(payload_summary).collect(),
+            payloads: output.payloads.iter().map(PayloadSummary::of).collect(),
             follows_machine: output.sensors.iter().all(|f| f.follows),
         })
     }
 }
 
-fn payload_summary(p: &PayloadReport) -> PayloadSummary {
-    let (source, detail) = match &p.source {
-        PayloadSource::Estimated => ("estimated", String::new()),
-        PayloadSource::LoadCell { channel } => ("load_cell", channel.clone()),
-        PayloadSource::File { reason } => ("file", reason.clone()),
-    };
-    PayloadSummary {
-        payload: p.payload.clone(),
-        rated_mass_kg: p.rated_mass_kg,
-        source: source.into(),
-        detail,
-        lifts: p
-            .lifts
-            .iter()
-            .map(|l| LiftSummary {
-                pick_up_s: l.pick_up_s,
-                set_down_s: l.set_down_s,
-                mass_kg: l.mass_kg,
-                standard_error_kg: l.standard_error_kg,
-                flag: l.flag.clone(),
-            })
-            .collect(),
+impl PayloadSummary {
+    /// The summary of a run's payload report.
+    pub fn of(p: &PayloadReport) -> Self {
+        let (source, detail) = match &p.source {
+            PayloadSource::Estimated => ("estimated", String::new()),
+            PayloadSource::LoadCell { channel } => ("load_cell", channel.clone()),
+            PayloadSource::File { reason } => ("file", reason.clone()),
+        };
+        PayloadSummary {
+            payload: p.payload.clone(),
+            rated_mass_kg: p.rated_mass_kg,
+            source: source.into(),
+            detail,
+            lifts: p
+                .lifts
+                .iter()
+                .map(|l| LiftSummary {
+                    pick_up_s: l.pick_up_s,
+                    set_down_s: l.set_down_s,
+                    mass_kg: l.mass_kg,
+                    standard_error_kg: l.standard_error_kg,
+                    flag: l.flag.clone(),
+                })
+                .collect(),
+        }
     }
 }
