@@ -157,3 +157,70 @@ fn the_nominal_payload_misses_the_truth() {
         .fold(0.0, f64::max);
     assert!(worst_mean > 0.2, "nominal payload: worst mean error only {worst_mean}");
 }
+
+/// A load cell instead of estimation: the twin's file names an input in kg
+/// driven by `payload_kg`, the logger records the truth's carried mass on
+/// it (with 20 kg of noise at the logger's rate, a load cell's 0.2 % of
+/// rated), and the run reports the load cell as the source and meets the
+/// stress targets (taken raw, that noise shook the model at 100 Hz and put
+/// the front lug weld's damage 34 % off).
+#[test]
+fn a_load_cell_channel_gives_the_payload() {
+    use hydrotwin_core::machine::payload::PayloadMassSpec;
+    use hydrotwin_core::machine::{InputSpec, Machine};
+    use hydrotwin_core::twin::Channel;
+
+    let recipe = recipe("cmm-lift-payloads-100hz");
+    let nominal = builtin::find("cmm-lift").unwrap().build().unwrap();
+    let mut field = recipe.make(&nominal.description).unwrap();
+    let mass = field.output.quantity("cassette_mass_kg").unwrap();
+    let values: Vec<f64> = field
+        .telemetry
+        .time_s
+        .iter()
+        .enumerate()
+        .map(|(i, &t)| {
+            let noise = 20.0 * ((i as f64) * 2.7).sin();
+            hydrotwin_core::twin::interpolate(&field.output.time_s, &mass.values, t) + noise
+        })
+        .collect();
+    field.telemetry.channels.push(Channel {
+        name: "payload_kg".into(),
+        values,
+    });
+    let mut d = nominal.description.clone();
+    d.inputs.push(InputSpec {
+        id: "load-cell".into(),
+        unit: "kg".into(),
+        channel: Some("payload_kg".into()),
+        scenario: None,
+    });
+    d.payloads[0].mass = PayloadMassSpec::Input {
+        input: "load-cell".into(),
+    };
+    let mut twin = Machine::build(d).unwrap();
+    let out = run(&mut twin, Some(&field.telemetry), &RunOptions::default(), &mut |_| {}).unwrap();
+    assert_eq!(
+        out.payloads[0].source,
+        PayloadSource::LoadCell {
+            channel: "payload_kg".into()
+        }
+    );
+    for (hot_spot, [mean, range, damage], [mean_t, range_t, damage_t]) in figures(&field.output, &out) {
+        eprintln!(
+            "load cell: {hot_spot}: mean {mean} / {mean_t}, range {range} / {range_t}, damage {damage:e} / {damage_t:e}"
+        );
+        assert!(
+            (mean - mean_t).abs() <= 0.02 * mean_t.abs(),
+            "{hot_spot}: mean {mean} vs {mean_t}"
+        );
+        assert!(
+            (range - range_t).abs() <= 0.10 * range_t,
+            "{hot_spot}: range {range} vs {range_t}"
+        );
+        assert!(
+            (damage - damage_t).abs() <= 0.25 * damage_t,
+            "{hot_spot}: damage {damage} vs {damage_t}"
+        );
+    }
+}

@@ -1,5 +1,6 @@
 //! The payload of each lift of a run (DESIGN.md, "Following the real
-//! machine"): from a load cell when the duty cycle records one, estimated
+//! machine"): from a load cell when the duty cycle records one (averaged
+//! over 0.1 s, see [`LOAD_CELL_WINDOW_S`]), estimated
 //! from the chamber pressures and strokes otherwise (`force_balance`, then
 //! `segments`), or, flagged, from the machine file when neither is
 //! possible. The estimated lifts replace the payload's mass signal before
@@ -101,6 +102,39 @@ pub struct PayloadReport {
     pub lifts: Vec<PayloadLift>,
 }
 
+/// Window over which a load cell's reading is averaged into the carried
+/// mass, s.
+pub const LOAD_CELL_WINDOW_S: f64 = 0.1;
+
+/// The carried mass from a load-cell channel (kg): a moving average of its
+/// samples over [`LOAD_CELL_WINDOW_S`], at the samples' own times. A load
+/// cell reads the force `m (g + a)`; its noise and the dynamic part are
+/// not mass and would shake the model at the logger's rate, while a
+/// payload changes over its transfer time (half a second). `None` when the
+/// channel has no valid sample or no unit.
+fn load_cell_mass(time_s: &[f64], values: &[f64], channel: &str) -> Option<crate::model::Signal> {
+    let (_, unit) = crate::units::Unit::split_suffix(channel)?;
+    let (mut times, mut masses) = (Vec::with_capacity(time_s.len()), Vec::with_capacity(time_s.len()));
+    let (mut lo, mut hi) = (0usize, 0usize);
+    for &t in time_s {
+        while time_s[lo] < t - 0.5 * LOAD_CELL_WINDOW_S {
+            lo += 1;
+        }
+        while hi < time_s.len() && time_s[hi] <= t + 0.5 * LOAD_CELL_WINDOW_S {
+            hi += 1;
+        }
+        let (sum, n) = values[lo..hi]
+            .iter()
+            .filter(|v| v.is_finite())
+            .fold((0.0, 0usize), |(s, n), v| (s + unit.to_si(*v), n + 1));
+        if n > 0 {
+            times.push(t);
+            masses.push((sum / n as f64).max(0.0));
+        }
+    }
+    crate::model::Signal::table(times, masses, crate::model::Interpolation::Linear).ok()
+}
+
 /// Beyond this share of the rated mass an estimate is flagged as absurd.
 const ABSURD_SHARE: f64 = 2.0;
 
@@ -145,6 +179,12 @@ pub fn resolve_payloads(machine: &mut Machine, duty: Option<&DutyCycle>) -> Vec<
             continue;
         };
         if let Some(channel) = p.load_cell_channel.as_ref().filter(|c| duty.channel(c).is_some()) {
+            if let Some(signal) = duty
+                .channel(channel)
+                .and_then(|c| load_cell_mass(&duty.time_s, &c.values, channel))
+            {
+                machine.model.signals.set(p.mass_signal, signal);
+            }
             reports.push(PayloadReport {
                 payload: p.id.clone(),
                 rated_mass_kg: p.rated_mass_kg,
