@@ -5,6 +5,7 @@
 pub mod api;
 pub mod cli;
 pub mod dashboard;
+pub mod excerpt;
 pub mod jobs;
 pub mod machine_source;
 pub mod recording;

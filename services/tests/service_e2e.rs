@@ -1260,3 +1260,55 @@ fn recorded_machine_duty_cycles_replayed_match_core() {
         }
     }
 }
+
+/// A multi-megabyte bad cell (CSV) or string (JSON) is not echoed: the 422
+/// is small, quotes an excerpt and still names line and column.
+#[test]
+fn errors_quote_an_excerpt_of_huge_bad_input() {
+    let dir = TempDir::new("excerpt");
+    let db = dir.database();
+    let key = create_key(&db, "acme");
+    let server = Server::start(&db, &["--max-body-bytes", "8000000"]);
+    let asset = create_asset(&server, &key, "cmm-lift");
+    let url = format!("{}/api/v1/assets/{asset}/duty-cycles", server.base);
+    let cell = "x".repeat(3_000_000);
+    let csv = format!("time_s,spool_lift_pct\n0,0\n0.01,{cell}\n").into_bytes();
+    let (status, body) = call("POST", &url, Some(&key), Some(("text/csv", csv)), None);
+    assert_eq!(status, 422);
+    let message = body["message"].as_str().unwrap();
+    assert!(message.len() < 200, "a {} byte message", message.len());
+    assert!(
+        message.contains("line 3, column \"spool_lift_pct\"") && message.contains("xxx…"),
+        "{message}"
+    );
+    let json = format!(r#"{{"time_s":[0,0.01],"channels":{{"spool_lift_pct":[0,"{cell}"]}}}}"#).into_bytes();
+    let (status, body) = call("POST", &url, Some(&key), Some(("application/json", json)), None);
+    assert_eq!(status, 422);
+    let message = body["message"].as_str().unwrap();
+    assert!(message.len() < 200, "a {} byte message", message.len());
+    assert!(message.starts_with("JSON: line 1, column "), "{message}");
+}
+
+/// The Bearer scheme name is case-insensitive (RFC 7235): `bearer KEY` and
+/// `BEARER KEY` authenticate; another scheme does not.
+#[test]
+fn bearer_scheme_is_case_insensitive() {
+    let dir = TempDir::new("bearer");
+    let db = dir.database();
+    let key = create_key(&db, "acme");
+    let server = Server::start(&db, &[]);
+    let status_with = |authorization: &str| {
+        agent()
+            .get(format!("{}/api/v1/assets", server.base))
+            .header("Authorization", authorization)
+            .call()
+            .unwrap()
+            .status()
+            .as_u16()
+    };
+    for scheme in ["Bearer", "bearer", "BEARER", "bEaReR"] {
+        assert_eq!(status_with(&format!("{scheme} {key}")), 200, "{scheme}");
+    }
+    assert_eq!(status_with(&format!("Basic {key}")), 401);
+    assert_eq!(status_with("bearer ht_unknown"), 401);
+}

@@ -5,9 +5,10 @@
 use std::collections::BTreeMap;
 
 use hydrotwin_core::machine::Machine;
-use hydrotwin_core::twin::{Channel, DutyCycle};
+use hydrotwin_core::twin::{Channel, DutyCycle, RunError};
 use serde::Deserialize;
 
+use crate::excerpt::excerpt;
 use crate::server::UploadLimits;
 use crate::telemetry::{DutyCycleFile, read_table};
 
@@ -43,7 +44,7 @@ pub fn parse_csv(body: &[u8]) -> Result<ParsedUpload, String> {
 
 /// Parses a JSON upload.
 pub fn parse_json(body: &[u8]) -> Result<ParsedUpload, String> {
-    let json: JsonDutyCycle = serde_json::from_slice(body).map_err(|e| format!("JSON: {e}"))?;
+    let json: JsonDutyCycle = serde_json::from_slice(body).map_err(|e| json_error(&e))?;
     Ok(ParsedUpload {
         start_s: json.start_s,
         duty: DutyCycle {
@@ -60,11 +61,32 @@ pub fn parse_json(body: &[u8]) -> Result<ParsedUpload, String> {
     })
 }
 
+/// A JSON syntax or shape error: where it is, and the parser's text (which
+/// may quote the input) as an excerpt.
+fn json_error(e: &serde_json::Error) -> String {
+    let full = e.to_string();
+    let position = format!(" at line {} column {}", e.line(), e.column());
+    let what = full.strip_suffix(&position).unwrap_or(&full);
+    format!("JSON: line {}, column {}: {}", e.line(), e.column(), excerpt(what))
+}
+
 /// Checks a duty cycle before it is stored: times finite and increasing,
 /// values finite (gaps allowed), every channel known to the machine (an input
 /// it drives or a sensor it is compared with), rate, length and duration limits.
 pub fn validate(duty: &DutyCycle, machine: &Machine, limits: &UploadLimits) -> Result<(), String> {
-    duty.check().map_err(|e| e.to_string())?;
+    duty.check().map_err(|e| match e {
+        RunError::Input {
+            channel,
+            sample,
+            message,
+        } => RunError::Input {
+            channel: excerpt(&channel).into_owned(),
+            sample,
+            message,
+        }
+        .to_string(),
+        other => other.to_string(),
+    })?;
     let n = duty.time_s.len();
     if n < 2 {
         return Err(format!("the duty cycle needs at least 2 samples, it has {n}"));
@@ -104,13 +126,13 @@ pub fn validate(duty: &DutyCycle, machine: &Machine, limits: &UploadLimits) -> R
         if !known.contains(&c.name.as_str()) {
             return Err(format!(
                 "channel \"{}\": machine {} has no input or sensor with this channel (channels: {})",
-                c.name,
+                excerpt(&c.name),
                 machine.description.name,
                 known.join(", ")
             ));
         }
         if c.values.iter().all(|v| v.is_nan()) {
-            return Err(format!("channel \"{}\": no samples", c.name));
+            return Err(format!("channel \"{}\": no samples", excerpt(&c.name)));
         }
     }
     if duty.channels.is_empty() {
@@ -156,6 +178,23 @@ mod tests {
         assert!(e.contains("1000 Hz"), "{e}");
         let inf = parse_csv(b"time_s,spool_lift_pct\n0,0\n0.01,inf\n").unwrap_err();
         assert!(inf.contains("line 3") && inf.contains("not a number"), "{inf}");
+    }
+
+    /// A huge bad value or channel name in JSON is quoted as an excerpt, with
+    /// its line and column.
+    #[test]
+    fn json_errors_quote_an_excerpt() {
+        let bad = format!(r#"{{"time_s":[0,"{}"],"channels":{{}}}}"#, "q".repeat(100_000));
+        let e = parse_json(bad.as_bytes()).unwrap_err();
+        assert!(
+            e.len() < 200 && e.starts_with("JSON: line 1, column ") && e.contains('…'),
+            "{e}"
+        );
+        let name = "n".repeat(100_000);
+        let json = format!(r#"{{"time_s":[0,0.5],"channels":{{"{name}":[0,1]}}}}"#);
+        let parsed = parse_json(json.as_bytes()).unwrap();
+        let e = validate(&parsed.duty, &cmm(), &UploadLimits::default()).unwrap_err();
+        assert!(e.len() < 600 && e.contains("no input or sensor"), "{e}");
     }
 
     /// Epoch time `t` gives the start; JSON `null` is a gap.

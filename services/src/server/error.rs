@@ -5,7 +5,7 @@ use axum::http::StatusCode;
 use axum::response::{IntoResponse, Response};
 use serde::Serialize;
 
-use crate::store::StoreError;
+use crate::store::{StoreError, new_id};
 
 /// The JSON error body.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, serde::Deserialize, utoipa::ToSchema)]
@@ -45,8 +45,17 @@ impl ApiError {
         Self::new(StatusCode::BAD_REQUEST, "bad_request", message)
     }
 
-    pub fn internal(message: impl Into<String>) -> Self {
-        Self::new(StatusCode::INTERNAL_SERVER_ERROR, "internal", message)
+    /// A failure of the service itself: `cause` is logged with a new request
+    /// id and the client gets a generic message naming only that id (never
+    /// the text of the store, the driver or a library).
+    pub fn internal(cause: impl std::fmt::Display) -> Self {
+        let request_id = new_id();
+        tracing::error!(request_id = %request_id, error = %cause, "internal error");
+        Self::new(
+            StatusCode::INTERNAL_SERVER_ERROR,
+            "internal",
+            format!("internal error; request id {request_id}"),
+        )
     }
 }
 
@@ -79,10 +88,29 @@ impl IntoResponse for ApiError {
 
 impl From<StoreError> for ApiError {
     fn from(e: StoreError) -> Self {
-        tracing::error!(error = %e, "store");
         match e {
             StoreError::Conflict(m) => ApiError::new(StatusCode::CONFLICT, "conflict", m),
-            other => ApiError::internal(other.to_string()),
+            other => ApiError::internal(format_args!("store: {other}")),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A driver error reaches the log only: the answer is a generic message
+    /// with the request id.
+    #[test]
+    fn store_errors_answer_a_request_id_not_the_driver_text() {
+        let e = ApiError::from(StoreError::Database(sqlx::Error::Protocol(
+            "relation \"secret_table\" does not exist".into(),
+        )));
+        assert_eq!((e.status, e.code), (StatusCode::INTERNAL_SERVER_ERROR, "internal"));
+        assert!(!e.message.contains("secret_table"), "{}", e.message);
+        let id = e.message.strip_prefix("internal error; request id ").unwrap();
+        assert_eq!(id.len(), 16, "{}", e.message);
+        let again = ApiError::from(StoreError::Open("x".into()));
+        assert_ne!(again.message, e.message, "every failure its own id");
     }
 }

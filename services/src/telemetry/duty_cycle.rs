@@ -5,6 +5,7 @@
 use hydrotwin_core::twin::{Channel, DutyCycle, RunError};
 
 use super::table::{ChannelTable, TelemetryError};
+use crate::excerpt::excerpt;
 
 /// A duty cycle read from a table, remembering where each sample came from.
 #[derive(Clone, Debug, PartialEq)]
@@ -29,7 +30,10 @@ impl DutyCycleFile {
         if !table.has_header || (first != "time_s" && first != "t") {
             return Err(fault(
                 1,
-                format!(", column 1: the first column must be time_s or t, found \"{first}\""),
+                format!(
+                    ", column 1: the first column must be time_s or t, found \"{}\"",
+                    excerpt(&first)
+                ),
             ));
         }
         let raw = table.complete_column(0)?;
@@ -79,9 +83,10 @@ impl DutyCycleFile {
         let column = self.table.columns.iter().position(|c| c == channel)?;
         let line = sample.and_then(|s| self.table.lines.get(s).copied()).unwrap_or(1);
         Some(format!(
-            "{}: line {line}, column {} (\"{channel}\"): {message}",
+            "{}: line {line}, column {} (\"{}\"): {message}",
             self.table.source_name,
-            column + 1
+            column + 1,
+            excerpt(channel)
         ))
     }
 }

@@ -4,6 +4,8 @@ use std::io::Read;
 
 use thiserror::Error;
 
+use crate::excerpt::{excerpt, excerpt_list};
+
 /// Problems with a telemetry table; every one names where it is.
 #[derive(Debug, Error)]
 pub enum TelemetryError {
@@ -126,8 +128,8 @@ impl ChannelTable {
             let value = parse_cell(cell).map_err(|_| TelemetryError::NotANumber {
                 source_name: self.source_name.clone(),
                 line,
-                column: self.columns[k].clone(),
-                text: cell.to_string(),
+                column: excerpt(&self.columns[k]).into_owned(),
+                text: excerpt(cell).into_owned(),
             })?;
             self.samples[k].push(value);
         }
@@ -136,7 +138,7 @@ impl ChannelTable {
     }
 
     fn available(&self) -> String {
-        self.columns.join(", ")
+        excerpt_list(&self.columns)
     }
 
     /// Channel columns: all but a leading time column.
@@ -154,7 +156,7 @@ impl ChannelTable {
                 .position(|c| c == name)
                 .ok_or_else(|| TelemetryError::MissingColumn {
                     source_name: self.source_name.clone(),
-                    column: name.to_string(),
+                    column: excerpt(name).into_owned(),
                     available: self.available(),
                 }),
             None => {
@@ -182,7 +184,7 @@ impl ChannelTable {
                 v.ok_or_else(|| TelemetryError::MissingSample {
                     source_name: self.source_name.clone(),
                     line,
-                    column: self.columns[index].clone(),
+                    column: excerpt(&self.columns[index]).into_owned(),
                 })
             })
             .collect()
@@ -231,6 +233,13 @@ mod tests {
         assert_eq!(
             err.to_string(),
             "x.csv: line 3, column \"s_mpa\": `abc` is not a number"
+        );
+        let huge = format!("time_s,s_mpa\n0,1\n1,{}\n", "z".repeat(1_000_000));
+        let err = read_table(huge.as_bytes(), "x.csv").unwrap_err().to_string();
+        assert!(err.len() < 200, "{} bytes", err.len());
+        assert!(
+            err.starts_with("x.csv: line 3, column \"s_mpa\": `zzz") && err.contains("…` is not a number"),
+            "{err}"
         );
         let err = read_table("".as_bytes(), "x.csv").unwrap_err();
         assert_eq!(err.to_string(), "x.csv: line 1: empty input, no samples");
