@@ -105,7 +105,7 @@ async fn two_pools_process_uploads_once(url: &str) {
                 asset: &asset.id,
                 start_s: START_S + k as f64 * 600.0,
                 duty: &duties[k % 2],
-                idempotency_key: None,
+                idempotency: None,
             })
             .await
             .unwrap();
@@ -240,7 +240,7 @@ async fn a_lost_lease_stops_the_simulation_and_only_the_new_holder_counts() {
             asset: &asset.id,
             start_s: START_S,
             duty: &recorded,
-            idempotency_key: None,
+            idempotency: None,
         })
         .await
         .unwrap();

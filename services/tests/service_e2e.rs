@@ -1261,6 +1261,61 @@ fn recorded_machine_duty_cycles_replayed_match_core() {
     }
 }
 
+/// A short valid cmm-lift duty cycle whose last spool value is `last`.
+fn small_csv(last: u32) -> Vec<u8> {
+    format!("time_s,spool_lift_pct\n0,0\n0.01,10\n0.02,{last}\n").into_bytes()
+}
+
+/// An Idempotency-Key is bound to tenant, asset and body: the same key, asset
+/// and body is a retry answered with the first run; the key with another
+/// body or on another asset is a 422 that stores nothing.
+#[test]
+fn idempotency_key_is_bound_to_asset_and_body() {
+    let dir = TempDir::new("idempotency");
+    let db = dir.database();
+    let key = create_key(&db, "acme");
+    let server = Server::start(&db, &[]);
+    let first_asset = create_asset(&server, &key, "cmm-lift");
+    let second_asset = create_asset(&server, &key, "cmm-lift");
+    let upload = |asset: &str, body: Vec<u8>| {
+        call(
+            "POST",
+            &format!("{}/api/v1/assets/{asset}/duty-cycles", server.base),
+            Some(&key),
+            Some(("text/csv", body)),
+            Some("upload-1"),
+        )
+    };
+    let (status, first) = upload(&first_asset, small_csv(20));
+    assert_eq!((status, first["created"].as_bool()), (202, Some(true)), "{first}");
+    let (status, again) = upload(&first_asset, small_csv(20));
+    assert_eq!((status, again["created"].as_bool()), (202, Some(false)), "{again}");
+    assert_eq!(again["run_id"], first["run_id"]);
+
+    let (status, body) = upload(&first_asset, small_csv(30));
+    assert_eq!(
+        (status, body["error"].as_str()),
+        (422, Some("idempotency_key_reused")),
+        "{body}"
+    );
+    assert!(
+        body["message"].as_str().unwrap().contains("another request body"),
+        "{body}"
+    );
+    let (status, body) = upload(&second_asset, small_csv(20));
+    assert_eq!(
+        (status, body["error"].as_str()),
+        (422, Some("idempotency_key_reused")),
+        "{body}"
+    );
+    assert!(body["message"].as_str().unwrap().contains("another asset"), "{body}");
+
+    let (_, runs) = get(&server, &format!("/api/v1/assets/{first_asset}/runs"), &key);
+    assert_eq!(runs.as_array().unwrap().len(), 1, "{runs}");
+    let (_, runs) = get(&server, &format!("/api/v1/assets/{second_asset}/runs"), &key);
+    assert_eq!(runs, json!([]), "nothing stored for a refused reuse");
+}
+
 /// A multi-megabyte bad cell (CSV) or string (JSON) is not echoed: the 422
 /// is small, quotes an excerpt and still names line and column.
 #[test]

@@ -10,7 +10,7 @@ use super::upload::{parse_csv, parse_json, validate};
 use crate::machine_source::resolve_machine;
 use crate::server::auth::Authed;
 use crate::server::{ApiError, AppState};
-use crate::store::{NewDutyCycle, now_ms};
+use crate::store::{Idempotency, NewDutyCycle, now_ms, sha256_hex_of};
 
 /// Query of an upload.
 #[derive(Clone, Debug, Default, Deserialize, utoipa::IntoParams)]
@@ -23,7 +23,8 @@ pub struct UploadQuery {
 #[derive(Clone, Debug, Serialize, Deserialize, utoipa::ToSchema)]
 pub struct Accepted {
     pub run_id: String,
-    /// False when the Idempotency-Key was seen before (the earlier run is returned).
+    /// False when the Idempotency-Key was seen before with the same asset and
+    /// body (the earlier run is returned; another asset or body is a 422).
     pub created: bool,
 }
 
@@ -88,13 +89,14 @@ pub async fn upload(
         Ok(duty)
     })
     .await
-    .map_err(|e| ApiError::internal(e.to_string()))?
+    .map_err(ApiError::internal)?
     .map_err(ApiError::invalid)?;
     let validated_after = received.elapsed();
     let start_s = parsed.start_s.or(query.start_s).unwrap_or(now_ms() as f64 * 1e-3);
     if !start_s.is_finite() {
         return Err(ApiError::invalid("start_s: not finite"));
     }
+    let body_sha256 = sha256_hex_of(&body);
     let (run_id, created) = state
         .store
         .accept_duty_cycle(&NewDutyCycle {
@@ -102,7 +104,10 @@ pub async fn upload(
             asset: &asset.id,
             start_s,
             duty: &duty,
-            idempotency_key: key.as_deref(),
+            idempotency: key.as_deref().map(|key| Idempotency {
+                key,
+                body_sha256: &body_sha256,
+            }),
         })
         .await?;
     if created {

@@ -74,7 +74,7 @@ pub async fn seed_demo(state: &AppState) -> Result<String, StoreError> {
                     asset: &asset.id,
                     start_s: parsed.start_s.unwrap_or(0.0),
                     duty: &parsed.duty,
-                    idempotency_key: None,
+                    idempotency: None,
                 })
                 .await?;
         }

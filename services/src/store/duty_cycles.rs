@@ -5,7 +5,8 @@ use hydrotwin_core::twin::{Channel, DutyCycle};
 use serde::{Deserialize, Serialize};
 use sqlx::Row;
 
-use super::{Store, StoreError, new_id, now_ms};
+use super::idempotency::{FirstUse, reuse_message};
+use super::{Idempotency, Store, StoreError, new_id, now_ms};
 
 /// Channels as stored (JSON; a missing sample is `null`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -54,7 +55,8 @@ pub struct NewDutyCycle<'a> {
     /// Epoch seconds of the first sample.
     pub start_s: f64,
     pub duty: &'a DutyCycle,
-    pub idempotency_key: Option<&'a str>,
+    /// The upload's Idempotency-Key, if it has one.
+    pub idempotency: Option<Idempotency<'a>>,
 }
 
 /// A stored duty cycle.
@@ -69,12 +71,14 @@ pub struct DutyCycleRecord {
 
 impl Store {
     /// Stores the duty cycle and queues its run; returns the run id and whether it
-    /// is new (`false`: the idempotency key was seen before, the earlier run is returned).
+    /// is new (`false`: the idempotency key was seen before with the same asset
+    /// and body, the earlier run is returned). A key seen before with another
+    /// asset or body is [`StoreError::IdempotencyKeyReused`].
     pub async fn accept_duty_cycle(&self, new: &NewDutyCycle<'_>) -> Result<(String, bool), StoreError> {
-        if let Some(key) = new.idempotency_key
-            && let Some(run) = self.run_for_idempotency_key(new.tenant, key).await?
+        if let Some(idem) = &new.idempotency
+            && let Some(first) = self.first_use_of_key(new.tenant, idem.key).await?
         {
-            return Ok((run, false));
+            return replay(first, new.asset, idem);
         }
         let channels = serde_json::to_string(&StoredChannels::from_duty(new.duty))
             .map_err(|e| StoreError::corrupt("duty cycle", e))?;
@@ -82,25 +86,29 @@ impl Store {
         let (dc, run, now) = (new_id(), new_id(), now_ms());
         let mut tx = self.pool.begin().await?;
         let inserted = sqlx::query(
-            "INSERT INTO duty_cycles (id, tenant_id, asset_id, start_s, duration_s, idempotency_key, channels, \
-             created_ms) VALUES ($1, $2, $3, $4, $5, $6, $7, $8) ON CONFLICT (tenant_id, idempotency_key) DO NOTHING",
+            "INSERT INTO duty_cycles (id, tenant_id, asset_id, start_s, duration_s, idempotency_key, body_sha256, \
+             channels, created_ms) VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9) \
+             ON CONFLICT (tenant_id, idempotency_key) DO NOTHING",
         )
         .bind(&dc)
         .bind(new.tenant)
         .bind(new.asset)
         .bind(new.start_s)
         .bind(duration)
-        .bind(new.idempotency_key)
+        .bind(new.idempotency.map(|i| i.key))
+        .bind(new.idempotency.map(|i| i.body_sha256))
         .bind(channels)
         .bind(now)
         .execute(&mut *tx)
         .await?;
         if inserted.rows_affected() == 0 {
             tx.rollback().await?;
-            let key = new.idempotency_key.unwrap_or_default();
-            return match self.run_for_idempotency_key(new.tenant, key).await? {
-                Some(run) => Ok((run, false)),
-                None => Err(StoreError::Conflict(format!("idempotency key {key} is in use"))),
+            let Some(idem) = &new.idempotency else {
+                return Err(StoreError::Conflict("duty cycle not stored".into()));
+            };
+            return match self.first_use_of_key(new.tenant, idem.key).await? {
+                Some(first) => replay(first, new.asset, idem),
+                None => Err(StoreError::Conflict(reuse_in_flight(idem.key))),
             };
         }
         sqlx::query(
@@ -118,16 +126,21 @@ impl Store {
         Ok((run, true))
     }
 
-    async fn run_for_idempotency_key(&self, tenant: &str, key: &str) -> Result<Option<String>, StoreError> {
+    /// The upload that first used `key` in `tenant`.
+    async fn first_use_of_key(&self, tenant: &str, key: &str) -> Result<Option<FirstUse>, StoreError> {
         let row = sqlx::query(
-            "SELECT r.id FROM duty_cycles d JOIN runs r ON r.duty_cycle_id = d.id \
+            "SELECT r.id, d.asset_id, d.body_sha256 FROM duty_cycles d JOIN runs r ON r.duty_cycle_id = d.id \
              WHERE d.tenant_id = $1 AND d.idempotency_key = $2",
         )
         .bind(tenant)
         .bind(key)
         .fetch_optional(&self.pool)
         .await?;
-        Ok(row.map(|r| r.get(0)))
+        Ok(row.map(|r| FirstUse {
+            run_id: r.get(0),
+            asset_id: r.get(1),
+            body_sha256: r.get(2),
+        }))
     }
 
     /// A duty cycle by id.
@@ -147,4 +160,23 @@ impl Store {
             duty: stored.to_duty(),
         }))
     }
+}
+
+/// The answer to a key seen before: its first run, or the refused reuse.
+fn replay(first: FirstUse, asset: &str, idem: &Idempotency<'_>) -> Result<(String, bool), StoreError> {
+    first
+        .replay(asset, idem)
+        .map(|run| (run, false))
+        .map_err(|reuse| StoreError::IdempotencyKeyReused {
+            reuse,
+            message: reuse_message(idem.key, reuse),
+        })
+}
+
+/// The message when a key's first upload is stored but not yet visible.
+fn reuse_in_flight(key: &str) -> String {
+    format!(
+        "Idempotency-Key \"{}\" is in use by an upload in progress",
+        crate::excerpt::excerpt(key)
+    )
 }

@@ -2,6 +2,8 @@
 
 use thiserror::Error;
 
+use super::KeyReuse;
+
 #[derive(Debug, Error)]
 pub enum StoreError {
     #[error("cannot open the database {0}")]
@@ -14,6 +16,9 @@ pub enum StoreError {
     Corrupt { what: String, message: String },
     #[error("{0}")]
     Conflict(String),
+    /// An Idempotency-Key reused for another asset or with another body.
+    #[error("{message}")]
+    IdempotencyKeyReused { reuse: KeyReuse, message: String },
 }
 
 impl StoreError {

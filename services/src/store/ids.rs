@@ -21,7 +21,12 @@ pub fn new_key() -> String {
 
 /// SHA-256 of a text, hex.
 pub fn sha256_hex(text: &str) -> String {
-    hex(&Sha256::digest(text.as_bytes()))
+    sha256_hex_of(text.as_bytes())
+}
+
+/// SHA-256 of bytes, hex.
+pub fn sha256_hex_of(bytes: &[u8]) -> String {
+    hex(&Sha256::digest(bytes))
 }
 
 /// Milliseconds since the Unix epoch.

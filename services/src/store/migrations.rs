@@ -23,6 +23,11 @@ const SQLITE: &[(i64, &str, &str)] = &[
         "leases_and_fatigue_counters",
         include_str!("../../../migrations/sqlite/0003_leases_and_fatigue_counters.sql"),
     ),
+    (
+        4,
+        "idempotency_body_hash",
+        include_str!("../../../migrations/sqlite/0004_idempotency_body_hash.sql"),
+    ),
 ];
 
 /// `(version, name, SQL)` of every PostgreSQL migration.
@@ -41,6 +46,11 @@ const POSTGRES: &[(i64, &str, &str)] = &[
         3,
         "leases_and_fatigue_counters",
         include_str!("../../../migrations/postgres/0003_leases_and_fatigue_counters.sql"),
+    ),
+    (
+        4,
+        "idempotency_body_hash",
+        include_str!("../../../migrations/postgres/0004_idempotency_body_hash.sql"),
     ),
 ];
 

@@ -8,6 +8,7 @@ mod assets;
 mod duty_cycles;
 mod error;
 mod fatigue;
+mod idempotency;
 mod ids;
 mod leases;
 mod machines;
@@ -30,7 +31,8 @@ pub use fatigue::{
     DamagePoint, FatigueRow, damage_history_in, done_runs_in_time_order_in, fatigue_rows_in, lock_asset_fatigue_in,
     reset_fatigue_in, save_fatigue_in,
 };
-pub use ids::{new_id, new_key, now_ms, sha256_hex};
+pub use idempotency::{Idempotency, KeyReuse};
+pub use ids::{new_id, new_key, now_ms, sha256_hex, sha256_hex_of};
 pub use leases::{Lease, finish_run_in, renew_lease_in};
 pub use machines::StoredMachine;
 pub use recordings::{RECORDING_CHUNK_BYTES, put_recording_in};

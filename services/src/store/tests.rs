@@ -138,7 +138,7 @@ async fn series_round_trip_bit_exactly_across_chunks() {
                 asset: &a.id,
                 start_s: 1.7e9,
                 duty: &duty(),
-                idempotency_key: None,
+                idempotency: None,
             })
             .await
             .unwrap();
@@ -156,8 +156,9 @@ async fn series_round_trip_bit_exactly_across_chunks() {
     }
 }
 
-/// A retried upload with the same Idempotency-Key returns the first run and
-/// stores nothing new; a run is claimed by one worker only.
+/// A retried upload with the same Idempotency-Key, asset and body returns the
+/// first run and stores nothing new; the key with another body or on another
+/// asset is refused; a run is claimed by one worker only.
 #[tokio::test]
 async fn idempotent_upload_and_single_claim() {
     for (store, _dir) in stores().await {
@@ -169,12 +170,50 @@ async fn idempotent_upload_and_single_claim() {
             asset: &a.id,
             start_s: 1.7e9,
             duty: &d,
-            idempotency_key: Some("k1"),
+            idempotency: Some(Idempotency {
+                key: "k1",
+                body_sha256: "h1",
+            }),
         };
         let (first, fresh) = store.accept_duty_cycle(&new).await.unwrap();
         let (again, fresh_again) = store.accept_duty_cycle(&new).await.unwrap();
         assert!(fresh && !fresh_again);
         assert_eq!(first, again);
+        let other_body = NewDutyCycle {
+            idempotency: Some(Idempotency {
+                key: "k1",
+                body_sha256: "h2",
+            }),
+            ..new.clone()
+        };
+        let e = store.accept_duty_cycle(&other_body).await.unwrap_err();
+        assert!(
+            matches!(
+                e,
+                StoreError::IdempotencyKeyReused {
+                    reuse: KeyReuse::OtherBody,
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        let b = asset(&store, &tenant.id).await;
+        let other_asset = NewDutyCycle {
+            asset: &b.id,
+            ..new.clone()
+        };
+        let e = store.accept_duty_cycle(&other_asset).await.unwrap_err();
+        assert!(
+            matches!(
+                e,
+                StoreError::IdempotencyKeyReused {
+                    reuse: KeyReuse::OtherAsset,
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        assert!(store.runs_of_asset(&tenant.id, &b.id).await.unwrap().is_empty());
         let run = store.run(&tenant.id, &first).await.unwrap().unwrap();
         assert_eq!(run.status, RunStatus::Queued);
         let stored = store.duty_cycle(&run.duty_cycle_id).await.unwrap().unwrap();
@@ -217,7 +256,7 @@ async fn expired_lease_is_requeued_and_its_old_holder_is_locked_out() {
                 asset: &a.id,
                 start_s: 1.7e9,
                 duty: &duty(),
-                idempotency_key: None,
+                idempotency: None,
             })
             .await
             .unwrap();
@@ -289,7 +328,7 @@ async fn concurrent_claim_next_hands_out_each_run_once() {
                     asset: &a.id,
                     start_s: 1.7e9 + k as f64,
                     duty: &duty(),
-                    idempotency_key: None,
+                    idempotency: None,
                 })
                 .await
                 .unwrap();
@@ -330,7 +369,7 @@ async fn other_tenant_sees_nothing() {
                 asset: &a.id,
                 start_s: 0.0,
                 duty: &duty(),
-                idempotency_key: None,
+                idempotency: None,
             })
             .await
             .unwrap();

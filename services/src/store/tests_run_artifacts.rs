@@ -14,7 +14,7 @@ async fn queued_run(store: &Store) -> (String, String) {
             asset: &a.id,
             start_s: 1.7e9,
             duty: &duty(),
-            idempotency_key: None,
+            idempotency: None,
         })
         .await
         .unwrap();

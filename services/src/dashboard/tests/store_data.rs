@@ -72,7 +72,7 @@ async fn store_data_shows_the_stored_cmm_lift_run_to_its_tenant_only() {
             asset: &asset.id,
             start_s,
             duty: &parsed.duty,
-            idempotency_key: None,
+            idempotency: None,
         })
         .await
         .unwrap();
