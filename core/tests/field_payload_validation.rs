@@ -108,6 +108,10 @@ fn check(name: &str) {
             lift.set_down_s
         );
     }
+    // the run says the twin follows the machine (no warning on its pages)
+    for f in &twin.sensors {
+        assert!(f.follows, "{name}: {f:?}");
+    }
     // what a user reads: stresses and damage per hot spot, over the common times
     for (hot_spot, [mean, range, damage], [mean_t, range_t, damage_t]) in figures(&truth, &twin) {
         eprintln!(
@@ -147,7 +151,8 @@ fn cmm_lift_full_payload_at_1000_hz() {
 /// The same telemetry through the nominal file without estimation (the
 /// rated cassette throughout, the twin before this issue): its stresses
 /// miss the truth by far more than the targets, so the targets above are
-/// met by the estimation, not by a forgiving tolerance.
+/// met by the estimation, not by a forgiving tolerance; and its fit flags
+/// that the twin does not follow the machine.
 #[test]
 fn the_nominal_payload_misses_the_truth() {
     let (truth, twin) = run_case(&recipe("cmm-lift-payloads-100hz"), false);
@@ -156,6 +161,9 @@ fn the_nominal_payload_misses_the_truth() {
         .map(|(_, [mean, _, _], [mean_t, _, _])| (mean - mean_t).abs() / mean_t.abs())
         .fold(0.0, f64::max);
     assert!(worst_mean > 0.2, "nominal payload: worst mean error only {worst_mean}");
+    // and the run says so: the chamber-A pressure is off by far more than its noise
+    let p_a = twin.sensors.iter().find(|f| f.channel == "p_lift_a_bar").unwrap();
+    assert!(!p_a.follows, "{p_a:?}");
 }
 
 /// A load cell instead of estimation: the twin's file names an input in kg

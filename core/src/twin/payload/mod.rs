@@ -154,12 +154,24 @@ fn flag(lift: &DetectedLift, rated: f64, channels: &str) -> Option<String> {
     }
 }
 
+/// Lifts estimated from a duty cycle, and the channels they came from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Estimate {
+    /// The lifts found.
+    pub lifts: Vec<DetectedLift>,
+    /// The chamber-pressure and stroke channels of every cylinder.
+    pub channels: Vec<String>,
+}
+
 /// Estimates the lifts of payload `index` of `machine` from `duty`.
-pub fn estimate_lifts(machine: &Machine, duty: &DutyCycle, index: usize) -> Result<Vec<DetectedLift>, PayloadError> {
+pub fn estimate_lifts(machine: &Machine, duty: &DutyCycle, index: usize) -> Result<Estimate, PayloadError> {
     let payload = &machine.payloads[index];
     let cylinders = force_balance::cylinder_channels(machine, duty)?;
     let samples = force_balance::force_samples(machine, duty, payload, &cylinders)?;
-    Ok(detect_lifts(&samples, payload.rated_mass_kg, payload.transfer_s))
+    Ok(Estimate {
+        lifts: detect_lifts(&samples, payload.rated_mass_kg, payload.transfer_s),
+        channels: cylinders.into_iter().flat_map(|c| c.channels).collect(),
+    })
 }
 
 /// Decides every payload's mass for a run over `duty` (module docs) and
@@ -199,16 +211,13 @@ pub fn resolve_payloads(machine: &mut Machine, duty: Option<&DutyCycle>) -> Vec<
             reports.push(file("estimation is switched off in the machine file".into()));
             continue;
         }
-        let detected = match estimate_lifts(machine, duty, index) {
-            Ok(d) => d,
+        let (detected, channels) = match estimate_lifts(machine, duty, index) {
+            Ok(e) => (e.lifts, e.channels.join(", ")),
             Err(e) => {
                 reports.push(file(format!("not estimated: {e}")));
                 continue;
             }
         };
-        let channels = force_balance::cylinder_channels(machine, duty)
-            .map(|c| c.iter().flat_map(|x| x.channels.clone()).collect::<Vec<_>>().join(", "))
-            .unwrap_or_default();
         let lifts: Vec<Lift> = detected
             .iter()
             .map(|l| Lift {
