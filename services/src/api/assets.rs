@@ -10,6 +10,7 @@ use crate::machine_source::resolve_machine;
 use crate::server::auth::Authed;
 use crate::server::{ApiError, AppState};
 use crate::store::{Asset, NewAsset};
+use crate::twin::follow_machine_file;
 
 /// Checks an asset's fields; errors name the field.
 async fn check(state: &AppState, tenant: &str, new: &NewAsset) -> Result<(), ApiError> {
@@ -57,10 +58,9 @@ pub async fn create(
     Json(new): Json<NewAsset>,
 ) -> Result<(StatusCode, Json<Asset>), ApiError> {
     check(&state, &tenant.id, &new).await?;
-    Ok((
-        StatusCode::CREATED,
-        Json(state.store.create_asset(&tenant.id, &new).await?),
-    ))
+    let asset = state.store.create_asset(&tenant.id, &new).await?;
+    follow_machine_file(&state.store, &tenant.id, &asset).await?;
+    Ok((StatusCode::CREATED, Json(asset)))
 }
 
 #[utoipa::path(get, path = "/api/v1/assets/{id}", params(("id" = String, Path)),
@@ -89,10 +89,16 @@ pub async fn update(
     }
     check(&state, &tenant.id, &new).await?;
     state.store.update_asset(&tenant.id, &id, &new).await?;
-    let asset = state.store.asset(&tenant.id, &id).await?;
-    asset
-        .map(Json)
-        .ok_or_else(|| ApiError::not_found(format!("asset {id}")))
+    let asset = state
+        .store
+        .asset(&tenant.id, &id)
+        .await?
+        .ok_or_else(|| ApiError::not_found(format!("asset {id}")))?;
+    // another machine: a new version for every duty cycle, whose runs are queued again
+    if follow_machine_file(&state.store, &tenant.id, &asset).await?.is_some() {
+        state.jobs.wake();
+    }
+    Ok(Json(asset))
 }
 
 #[utoipa::path(delete, path = "/api/v1/assets/{id}", params(("id" = String, Path)),

@@ -4,12 +4,15 @@
 mod alerts;
 mod assets;
 mod calibration_uncertainty;
+mod calibrations;
 mod duty_cycles;
 mod hour_meter;
 mod life;
+mod machine_versions;
 mod machines;
 mod openapi;
 mod rainflow;
+mod recalibration;
 mod recording;
 mod runs;
 mod sensors;
@@ -52,6 +55,22 @@ pub fn routes() -> Router<AppState> {
         .route(
             "/assets/{id}/calibration-uncertainty",
             put(calibration_uncertainty::put),
+        )
+        .route(
+            "/assets/{id}/calibrations",
+            get(calibrations::list).post(calibrations::create),
+        )
+        .route("/calibrations/{id}", get(calibrations::get_one))
+        .route("/assets/{id}/machine-versions", get(machine_versions::list))
+        .route(
+            "/assets/{id}/machine-versions/{version}",
+            get(machine_versions::get_one),
+        )
+        .route(
+            "/assets/{id}/recalibration",
+            get(recalibration::get_policy)
+                .put(recalibration::put_policy)
+                .delete(recalibration::delete_policy),
         )
         .route("/alerts", get(alerts::list))
         .route("/webhook", put(alerts::put_webhook))

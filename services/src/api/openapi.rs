@@ -36,6 +36,14 @@ use utoipa::OpenApi;
         super::alerts::get_thresholds,
         super::alerts::put_webhook,
         super::calibration_uncertainty::put,
+        super::calibrations::create,
+        super::calibrations::list,
+        super::calibrations::get_one,
+        super::machine_versions::list,
+        super::machine_versions::get_one,
+        super::recalibration::get_policy,
+        super::recalibration::put_policy,
+        super::recalibration::delete_policy,
     ),
     components(schemas(crate::server::ErrorBody))
 )]

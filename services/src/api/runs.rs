@@ -14,6 +14,11 @@ use crate::store::{Run, RunStatus};
 pub struct RunView {
     pub id: String,
     pub asset_id: String,
+    /// The duty cycle it simulates (the id a calibration is asked over).
+    pub duty_cycle_id: String,
+    /// The asset's machine version it was last simulated with
+    /// (`/api/v1/assets/{id}/machine-versions/{version}`).
+    pub machine_version: Option<i64>,
     pub status: RunStatus,
     /// Why it failed.
     pub reason: Option<String>,
@@ -42,6 +47,8 @@ pub(super) fn view(run: Run) -> RunView {
     RunView {
         id: run.id,
         asset_id: run.asset_id,
+        duty_cycle_id: run.duty_cycle_id,
+        machine_version: run.machine_version,
         status: run.status,
         reason: run.reason,
         progress: run.progress,

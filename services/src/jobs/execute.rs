@@ -3,17 +3,17 @@
 //! stored, its fatigue counted.
 
 use std::sync::Arc;
-use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
 use hydrotwin_core::machine::Machine;
 use hydrotwin_core::twin::{self, CancelFlag, DutyCycle, RunError, RunOptions, RunOutput};
 
 use super::fatigue::{Finished, count_and_finish};
+use super::job_lease::{Progress, keep_lease, report_progress};
 use super::run_artifacts::{RunArtifacts, RunIdentity};
 use super::summary::RunSummary;
-use crate::machine_source::resolve_machine;
-use crate::store::{Lease, Store};
+use crate::store::{Asset, JobTable, Lease, Store, version_for};
+use crate::twin::{asset_versions, recalibrate_if_degraded, version_format};
 
 /// Limits of one run.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -49,23 +49,7 @@ pub async fn execute_run(
     lease: &Lease,
     cancel: &CancelFlag,
 ) -> RunOutcome {
-    let renewal = {
-        let (store, lease, id, cancel) = (store.clone(), lease.clone(), run_id.to_string(), cancel.clone());
-        tokio::spawn(async move {
-            loop {
-                tokio::time::sleep(lease.duration / 3).await;
-                match store.renew_lease(&id, &lease).await {
-                    Ok(true) => {}
-                    Ok(false) => {
-                        tracing::warn!(run = %id, "the lease on the run expired; another worker may run it");
-                        cancel.cancel();
-                        return;
-                    }
-                    Err(e) => tracing::warn!(run = %id, error = %e, "cannot renew the lease"),
-                }
-            }
-        })
-    };
+    let renewal = keep_lease(store, JobTable::Runs, run_id, lease, cancel);
     let outcome = simulate_and_store(store, run_id, limits, lease, cancel).await;
     renewal.abort();
     match outcome {
@@ -109,11 +93,21 @@ async fn simulate_and_store(
         .await
         .map_err(db)?
         .ok_or("the asset vanished")?;
-    let machine_text = resolve_machine(store, &tenant, &asset.fields.machine)
+    let versions = asset_versions(store, &tenant, &asset)
+        .await
+        .map_err(|e| e.to_string())?;
+    let version = version_for(&versions, duty.start_s)
+        .ok_or_else(|| format!("asset {} has no machine version", asset.id))?
+        .clone();
+    if !store
+        .set_run_machine_version(run_id, &lease.worker, version.version)
         .await
         .map_err(db)?
-        .ok_or_else(|| format!("machine {} is not known", asset.fields.machine))?;
+    {
+        return Ok(Attempt::Finished(Finished::LeaseLost));
+    }
 
+    let (version_number, duty_start_s) = (version.version, duty.start_s);
     let identity = RunIdentity {
         run_id: run_id.to_string(),
         asset_id: asset.id.clone(),
@@ -123,22 +117,8 @@ async fn simulate_and_store(
     };
 
     stages.lap("load");
-    let progress = Arc::new(AtomicU64::new(0f64.to_bits()));
-    let reporter = {
-        let (store, progress, id) = (store.clone(), progress.clone(), run_id.to_string());
-        let worker = lease.worker.clone();
-        tokio::spawn(async move {
-            let mut last = -1.0;
-            loop {
-                tokio::time::sleep(Duration::from_millis(250)).await;
-                let p = f64::from_bits(progress.load(Ordering::Relaxed));
-                if p != last {
-                    last = p;
-                    let _ = store.set_progress(&id, &worker, p).await;
-                }
-            }
-        })
-    };
+    let progress = Progress::default();
+    let reporter = report_progress(store, JobTable::Runs, run_id, &lease.worker, &progress);
     let fraction = progress.clone();
     let options = RunOptions {
         wall_time_limit: limits.wall_time,
@@ -146,9 +126,10 @@ async fn simulate_and_store(
         ..RunOptions::default()
     };
     let simulated = tokio::task::spawn_blocking(move || -> Result<Result<Simulated, f64>, String> {
-        let mut machine = machine_text.build()?;
+        let mut machine = Machine::from_text(&version.text, version_format(&version))
+            .map_err(|e| format!("machine {} version {}: {e}", version.machine, version.version))?;
         let output = match twin::run(&mut machine, Some(&duty.duty), &options, &mut |p| {
-            fraction.store(p.fraction().to_bits(), Ordering::Relaxed);
+            fraction.set(p.fraction());
         }) {
             Ok(output) => output,
             Err(RunError::Cancelled { t_s }) => return Ok(Err(t_s)),
@@ -184,6 +165,7 @@ async fn simulate_and_store(
         series.push((format!("hs:{}", h.name), &h.stress_pa));
     }
     let mut summary = RunSummary::of(&asset.fields.machine, &output)?;
+    summary.machine_version = Some(version_number);
     let text = serde_json::to_string(&summary).map_err(|e| e.to_string())?;
     stages.lap("summary");
     if !store.put_run_output(run_id, lease, &series, &text).await.map_err(db)? {
@@ -201,9 +183,42 @@ async fn simulate_and_store(
     stages.lap("count_finish");
     if matches!(finished, Ok(Finished::Done)) {
         crate::alerts::evaluate_and_notify(store, &tenant, &asset, crate::api::today()).await;
+        after_run(store, &tenant, &asset, run_id, duty_start_s, version_number, &summary).await;
     }
     stages.log(run_id);
     finished.map(Attempt::Finished)
+}
+
+/// After a run is done: queues it again when a version made while it ran
+/// (a calibration, a new machine file) is now the one valid for its duty
+/// cycle; else queues a recalibration when its fit has degraded beyond the
+/// asset's policy.
+async fn after_run(
+    store: &Store,
+    tenant: &str,
+    asset: &Asset,
+    run_id: &str,
+    duty_start_s: f64,
+    used: i64,
+    summary: &RunSummary,
+) {
+    let valid = match store.machine_versions(&asset.id).await {
+        Ok(versions) => version_for(&versions, duty_start_s).map(|v| v.version),
+        Err(e) => {
+            tracing::warn!(run = run_id, error = %e, "cannot read the machine versions");
+            return;
+        }
+    };
+    if valid.is_some_and(|v| v != used) {
+        match store.requeue_done_run(run_id).await {
+            Ok(_) => tracing::info!(run = run_id, "run queued again with the machine version now valid"),
+            Err(e) => tracing::warn!(run = run_id, error = %e, "cannot queue the run again"),
+        }
+        return;
+    }
+    if let Err(e) = recalibrate_if_degraded(store, tenant, asset, run_id, summary).await {
+        tracing::warn!(run = run_id, error = %e, "cannot queue a recalibration");
+    }
 }
 
 /// A finished simulation with what its artifacts are built from.

@@ -5,6 +5,7 @@
 
 mod execute;
 mod fatigue;
+mod job_lease;
 mod life;
 mod run_artifacts;
 mod summary;
@@ -17,6 +18,7 @@ pub use fatigue::{
     DAMAGE_SLOPE_STEP, Finished, HYSTERESIS_MPA, count_and_finish, count_run_into_asset, duty_cycle_damage_slope,
     reference_curve, run_stress_uncertainty,
 };
+pub use job_lease::{Progress, keep_lease, report_progress};
 pub use life::{
     AssetLife, HotSpotLife, LIFE_WINDOW_HOURS, LifeBand, LoadSpectrumView, MeanLife, StressHistoryView, UsageView,
     WorkingPeriodView, asset_life, asset_life_report, design_class_of,

@@ -24,6 +24,9 @@ pub struct SensorSummary {
     /// The model follows this channel to within its noise (core `SensorFit::follows`).
     #[serde(default = "yes")]
     pub follows: bool,
+    /// Largest minus smallest reading, in `unit`.
+    #[serde(default)]
+    pub measured_range: f64,
 }
 
 fn yes() -> bool {
@@ -93,6 +96,10 @@ pub struct RunSummary {
     /// this machine.
     #[serde(default = "yes")]
     pub follows_machine: bool,
+    /// The asset's machine version the run was simulated with (absent:
+    /// before versions were kept).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub machine_version: Option<i64>,
 }
 
 impl RunSummary {
@@ -144,11 +151,13 @@ impl RunSummary {
                     samples: f.samples,
                     noise_sd: f.noise_sd,
                     follows: f.follows,
+                    measured_range: f.measured_range,
                 })
                 .collect(),
             hot_spots,
             payloads: output.payloads.iter().map(PayloadSummary::of).collect(),
             follows_machine: output.sensors.iter().all(|f| f.follows),
+            machine_version: None,
         })
     }
 }

@@ -60,6 +60,7 @@ fn summary(source: &str) -> RunSummary {
                 .collect(),
         }],
         follows_machine: true,
+        machine_version: None,
     }
 }
 

@@ -1,4 +1,4 @@
-//! The worker pool: at most `workers` runs at a time (the CPU count by
+//! The worker pool: at most `workers` jobs (runs, calibrations) at a time (the CPU count by
 //! default), each claimed from the store under this process's lease and the
 //! lease renewed while it runs, so a run is run by one worker at a time even
 //! with several replicas on one database. Runs whose lease expired (their
@@ -13,7 +13,8 @@ use hydrotwin_core::twin::CancelFlag;
 use tokio::sync::{Notify, Semaphore, watch};
 
 use super::execute::{RunLimits, RunOutcome, execute_run};
-use crate::store::{Lease, Store, StoreError};
+use crate::store::{JobTable, Lease, Store, StoreError};
+use crate::twin::{CalibrationOutcome, execute_calibration};
 
 /// Counters the service exports at /metrics.
 #[derive(Debug, Default)]
@@ -62,6 +63,20 @@ pub struct Jobs {
     pub lease: Lease,
     /// Cancel flags of the runs in flight, by run id.
     in_flight: Arc<Mutex<HashMap<String, CancelFlag>>>,
+}
+
+/// A job this pool claimed.
+enum Claimed {
+    Run(String),
+    Calibration(String),
+}
+
+impl Claimed {
+    fn id(&self) -> &str {
+        match self {
+            Claimed::Run(id) | Claimed::Calibration(id) => id,
+        }
+    }
 }
 
 /// Default lease on a claimed run; renewed every third of it.
@@ -125,6 +140,49 @@ impl Jobs {
         self.in_flight()
     }
 
+    async fn run_one(&self, claimed: &str, cancel: &CancelFlag) {
+        let started = Instant::now();
+        tracing::info!(run = %claimed, "run started");
+        let outcome = execute_run(&self.store, claimed, self.limits, &self.lease, cancel).await;
+        let seconds = started.elapsed().as_secs_f64();
+        match outcome {
+            RunOutcome::Done => {
+                self.metrics.record_run(seconds, true);
+                tracing::info!(run = %claimed, seconds, "run done")
+            }
+            RunOutcome::Failed(reason) => {
+                self.metrics.record_run(seconds, false);
+                tracing::warn!(run = %claimed, seconds, %reason, "run failed")
+            }
+            RunOutcome::LeaseLost => {
+                self.metrics.runs_lease_lost.fetch_add(1, Ordering::Relaxed);
+                tracing::warn!(run = %claimed, seconds, "run left to another worker")
+            }
+            RunOutcome::Cancelled { t_s } => {
+                self.metrics.runs_cancelled.fetch_add(1, Ordering::Relaxed);
+                tracing::warn!(run = %claimed, seconds, t_s, "run stopped early; nothing kept")
+            }
+        }
+    }
+
+    async fn calibrate_one(&self, claimed: &str, cancel: &CancelFlag) {
+        let started = Instant::now();
+        tracing::info!(calibration = %claimed, "calibration started");
+        let outcome = execute_calibration(&self.store, claimed, &self.lease, cancel).await;
+        let seconds = started.elapsed().as_secs_f64();
+        match outcome {
+            CalibrationOutcome::Done { version, requeued_runs } => {
+                tracing::info!(calibration = %claimed, seconds, version, requeued_runs, "calibration done")
+            }
+            CalibrationOutcome::Failed(reason) => {
+                tracing::warn!(calibration = %claimed, seconds, %reason, "calibration failed")
+            }
+            CalibrationOutcome::Stopped => {
+                tracing::warn!(calibration = %claimed, seconds, "calibration stopped; nothing kept")
+            }
+        }
+    }
+
     async fn requeue_expired(&self) -> Result<(), StoreError> {
         let requeued = self.store.requeue_expired().await?;
         if requeued > 0 {
@@ -151,9 +209,14 @@ impl Jobs {
                     }
                 }
                 match self.store.claim_next_run(&self.lease).await {
-                    Ok(Some(id)) => break id,
+                    Ok(Some(id)) => break Claimed::Run(id),
                     Ok(None) => {}
                     Err(e) => tracing::error!(error = %e, "cannot read the run queue"),
+                }
+                match self.store.claim_next(JobTable::Calibrations, &self.lease).await {
+                    Ok(Some(id)) => break Claimed::Calibration(id),
+                    Ok(None) => {}
+                    Err(e) => tracing::error!(error = %e, "cannot read the calibration queue"),
                 }
                 tokio::select! {
                     _ = self.notify.notified() => {}
@@ -163,34 +226,17 @@ impl Jobs {
             };
             let jobs = self.clone();
             let cancel = CancelFlag::new();
+            let claimed_id = claimed.id().to_string();
             if let Ok(mut m) = jobs.in_flight.lock() {
-                m.insert(claimed.clone(), cancel.clone());
+                m.insert(claimed_id.clone(), cancel.clone());
             }
             tokio::spawn(async move {
-                let started = Instant::now();
-                tracing::info!(run = %claimed, "run started");
-                let outcome = execute_run(&jobs.store, &claimed, jobs.limits, &jobs.lease, &cancel).await;
-                let seconds = started.elapsed().as_secs_f64();
-                match outcome {
-                    RunOutcome::Done => {
-                        jobs.metrics.record_run(seconds, true);
-                        tracing::info!(run = %claimed, seconds, "run done")
-                    }
-                    RunOutcome::Failed(reason) => {
-                        jobs.metrics.record_run(seconds, false);
-                        tracing::warn!(run = %claimed, seconds, %reason, "run failed")
-                    }
-                    RunOutcome::LeaseLost => {
-                        jobs.metrics.runs_lease_lost.fetch_add(1, Ordering::Relaxed);
-                        tracing::warn!(run = %claimed, seconds, "run left to another worker")
-                    }
-                    RunOutcome::Cancelled { t_s } => {
-                        jobs.metrics.runs_cancelled.fetch_add(1, Ordering::Relaxed);
-                        tracing::warn!(run = %claimed, seconds, t_s, "run stopped early; nothing kept")
-                    }
+                match &claimed {
+                    Claimed::Run(id) => jobs.run_one(id, &cancel).await,
+                    Claimed::Calibration(id) => jobs.calibrate_one(id, &cancel).await,
                 }
                 if let Ok(mut m) = jobs.in_flight.lock() {
-                    m.remove(&claimed);
+                    m.remove(&claimed_id);
                 }
                 drop(slot);
                 jobs.notify.notify_one();

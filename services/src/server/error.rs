@@ -98,6 +98,15 @@ impl From<StoreError> for ApiError {
     }
 }
 
+impl From<crate::twin::TwinError> for ApiError {
+    fn from(e: crate::twin::TwinError) -> Self {
+        match e {
+            crate::twin::TwinError::Store(e) => e.into(),
+            unknown @ crate::twin::TwinError::UnknownMachine(_) => ApiError::invalid(format!("machine: {unknown}")),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

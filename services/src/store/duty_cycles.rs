@@ -143,6 +143,15 @@ impl Store {
         }))
     }
 
+    /// The asset and start (epoch s) of a duty cycle, without its channels.
+    pub async fn duty_cycle_start(&self, id: &str) -> Result<Option<(String, f64)>, StoreError> {
+        let row = sqlx::query("SELECT asset_id, start_s FROM duty_cycles WHERE id = $1")
+            .bind(id)
+            .fetch_optional(&self.pool)
+            .await?;
+        Ok(row.map(|r| (r.get(0), r.get(1))))
+    }
+
     /// A duty cycle by id.
     pub async fn duty_cycle(&self, id: &str) -> Result<Option<DutyCycleRecord>, StoreError> {
         let row = sqlx::query("SELECT id, asset_id, start_s, duration_s, channels FROM duty_cycles WHERE id = $1")

@@ -1,4 +1,5 @@
-//! Run leases, so that several service replicas can share one database.
+//! Run and calibration leases, so that several service replicas can share
+//! one database.
 //!
 //! A worker claims the oldest queued run in one statement (`FOR UPDATE SKIP
 //! LOCKED` on PostgreSQL, so concurrent claimers skip each other's rows; an
@@ -39,20 +40,51 @@ impl Lease {
     }
 }
 
+/// A table of leased jobs: runs and calibrations share the claim, lease
+/// and transition statements, each on its own table.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JobTable {
+    Runs,
+    Calibrations,
+}
+
+impl JobTable {
+    fn name(self) -> &'static str {
+        match self {
+            JobTable::Runs => "runs",
+            JobTable::Calibrations => "calibrations",
+        }
+    }
+}
+
+/// A statement on `table` (one of the fixed job table names).
+fn on(table: JobTable, sql: &str) -> sqlx::AssertSqlSafe<String> {
+    sqlx::AssertSqlSafe(sql.replace("{table}", table.name()))
+}
+
 impl Store {
     /// Claims the oldest queued run for `lease`; `None` when none is queued
     /// (or every queued one is being claimed by another worker).
     pub async fn claim_next_run(&self, lease: &Lease) -> Result<Option<String>, StoreError> {
+        self.claim_next(JobTable::Runs, lease).await
+    }
+
+    /// Claims the oldest queued job of `table` for `lease`.
+    pub async fn claim_next(&self, table: JobTable, lease: &Lease) -> Result<Option<String>, StoreError> {
         let pick = match self.backend {
             Backend::Postgres => {
-                "SELECT id FROM runs WHERE status = 'queued' ORDER BY created_ms, id LIMIT 1 FOR UPDATE SKIP LOCKED"
+                "SELECT id FROM {table} WHERE status = 'queued' ORDER BY created_ms, id LIMIT 1 FOR UPDATE SKIP LOCKED"
             }
-            Backend::Sqlite => "SELECT id FROM runs WHERE status = 'queued' ORDER BY created_ms, id LIMIT 1",
+            Backend::Sqlite => "SELECT id FROM {table} WHERE status = 'queued' ORDER BY created_ms, id LIMIT 1",
         };
-        let row = sqlx::query(sqlx::AssertSqlSafe(format!(
-            "UPDATE runs SET status = 'running', claimed_by = $1, lease_expires_ms = $2, attempts = attempts + 1, \
-             started_ms = $3, progress = 0 WHERE status = 'queued' AND id = ({pick}) RETURNING id"
-        )))
+        let row = sqlx::query(on(
+            table,
+            &format!(
+                "UPDATE {{table}} SET status = 'running', claimed_by = $1, lease_expires_ms = $2, \
+                 attempts = attempts + 1, started_ms = $3, progress = 0 WHERE status = 'queued' AND id = ({pick}) \
+                 RETURNING id"
+            ),
+        ))
         .bind(&lease.worker)
         .bind(lease.expires_ms())
         .bind(now_ms())
@@ -79,34 +111,49 @@ impl Store {
 
     /// Extends the lease on a running run; false when `lease` no longer holds it.
     pub async fn renew_lease(&self, id: &str, lease: &Lease) -> Result<bool, StoreError> {
+        self.renew(JobTable::Runs, id, lease).await
+    }
+
+    /// Extends the lease on a running job of `table`; false when `lease` no longer holds it.
+    pub async fn renew(&self, table: JobTable, id: &str, lease: &Lease) -> Result<bool, StoreError> {
         let mut conn = self.pool.acquire().await?;
-        renew_lease_in(&mut conn, id, lease).await
+        renew_in(&mut conn, table, id, lease).await
     }
 
-    /// Queues again every running run whose lease has expired (its worker
-    /// died or stalled) or that has none; returns how many.
+    /// Queues again every running run or calibration whose lease has
+    /// expired (its worker died or stalled) or that has none; returns how many.
     pub async fn requeue_expired(&self) -> Result<u64, StoreError> {
-        let done = sqlx::query(
-            "UPDATE runs SET status = 'queued', claimed_by = NULL, lease_expires_ms = NULL, progress = 0 \
-             WHERE status = 'running' AND (lease_expires_ms IS NULL OR lease_expires_ms < $1)",
-        )
-        .bind(now_ms())
-        .execute(&self.pool)
-        .await?;
-        Ok(done.rows_affected())
+        let mut requeued = 0;
+        for table in [JobTable::Runs, JobTable::Calibrations] {
+            let done = sqlx::query(on(
+                table,
+                "UPDATE {table} SET status = 'queued', claimed_by = NULL, lease_expires_ms = NULL, progress = 0 \
+                 WHERE status = 'running' AND (lease_expires_ms IS NULL OR lease_expires_ms < $1)",
+            ))
+            .bind(now_ms())
+            .execute(&self.pool)
+            .await?;
+            requeued += done.rows_affected();
+        }
+        Ok(requeued)
     }
 
-    /// Queues again the runs `worker` holds (at a graceful shutdown, so that
-    /// another replica takes them at once); returns how many.
+    /// Queues again the runs and calibrations `worker` holds (at a graceful
+    /// shutdown, so that another replica takes them at once); returns how many.
     pub async fn release_claims(&self, worker: &str) -> Result<u64, StoreError> {
-        let done = sqlx::query(
-            "UPDATE runs SET status = 'queued', claimed_by = NULL, lease_expires_ms = NULL, progress = 0 \
-             WHERE status = 'running' AND claimed_by = $1",
-        )
-        .bind(worker)
-        .execute(&self.pool)
-        .await?;
-        Ok(done.rows_affected())
+        let mut released = 0;
+        for table in [JobTable::Runs, JobTable::Calibrations] {
+            let done = sqlx::query(on(
+                table,
+                "UPDATE {table} SET status = 'queued', claimed_by = NULL, lease_expires_ms = NULL, progress = 0 \
+                 WHERE status = 'running' AND claimed_by = $1",
+            ))
+            .bind(worker)
+            .execute(&self.pool)
+            .await?;
+            released += done.rows_affected();
+        }
+        Ok(released)
     }
 
     /// The holder and expiry (epoch ms) of a run's lease.
@@ -120,21 +167,42 @@ impl Store {
 
     /// Progress of a run `worker` holds.
     pub async fn set_progress(&self, id: &str, worker: &str, progress: f64) -> Result<(), StoreError> {
-        sqlx::query("UPDATE runs SET progress = $1 WHERE id = $2 AND status = 'running' AND claimed_by = $3")
-            .bind(progress)
-            .bind(id)
-            .bind(worker)
-            .execute(&self.pool)
-            .await?;
+        self.set_job_progress(JobTable::Runs, id, worker, progress).await
+    }
+
+    /// Progress of a job of `table` that `worker` holds.
+    pub async fn set_job_progress(
+        &self,
+        table: JobTable,
+        id: &str,
+        worker: &str,
+        progress: f64,
+    ) -> Result<(), StoreError> {
+        sqlx::query(on(
+            table,
+            "UPDATE {table} SET progress = $1 WHERE id = $2 AND status = 'running' AND claimed_by = $3",
+        ))
+        .bind(progress)
+        .bind(id)
+        .bind(worker)
+        .execute(&self.pool)
+        .await?;
         Ok(())
     }
 
     /// Marks a run `worker` holds failed with the reason; false when it no longer holds it.
     pub async fn fail_run(&self, id: &str, worker: &str, reason: &str) -> Result<bool, StoreError> {
-        let done = sqlx::query(
-            "UPDATE runs SET status = 'failed', reason = $1, finished_ms = $2, lease_expires_ms = NULL \
+        self.fail_job(JobTable::Runs, id, worker, reason).await
+    }
+
+    /// Marks a job of `table` that `worker` holds failed with the reason;
+    /// false when it no longer holds it.
+    pub async fn fail_job(&self, table: JobTable, id: &str, worker: &str, reason: &str) -> Result<bool, StoreError> {
+        let done = sqlx::query(on(
+            table,
+            "UPDATE {table} SET status = 'failed', reason = $1, finished_ms = $2, lease_expires_ms = NULL \
              WHERE id = $3 AND status = 'running' AND claimed_by = $4",
-        )
+        ))
         .bind(reason)
         .bind(now_ms())
         .bind(id)
@@ -149,13 +217,22 @@ impl Store {
 /// PostgreSQL this also locks the run's row until it ends); false when
 /// `lease` no longer holds the run.
 pub async fn renew_lease_in(conn: &mut AnyConnection, id: &str, lease: &Lease) -> Result<bool, StoreError> {
-    let done =
-        sqlx::query("UPDATE runs SET lease_expires_ms = $1 WHERE id = $2 AND status = 'running' AND claimed_by = $3")
-            .bind(lease.expires_ms())
-            .bind(id)
-            .bind(&lease.worker)
-            .execute(&mut *conn)
-            .await?;
+    renew_in(conn, JobTable::Runs, id, lease).await
+}
+
+/// Extends the lease on a running job of `table` inside `conn`'s
+/// transaction (on PostgreSQL this also locks its row until it ends); false
+/// when `lease` no longer holds it.
+pub async fn renew_in(conn: &mut AnyConnection, table: JobTable, id: &str, lease: &Lease) -> Result<bool, StoreError> {
+    let done = sqlx::query(on(
+        table,
+        "UPDATE {table} SET lease_expires_ms = $1 WHERE id = $2 AND status = 'running' AND claimed_by = $3",
+    ))
+    .bind(lease.expires_ms())
+    .bind(id)
+    .bind(&lease.worker)
+    .execute(&mut *conn)
+    .await?;
     Ok(done.rows_affected() == 1)
 }
 

@@ -34,6 +34,11 @@ const SQLITE: &[(i64, &str, &str)] = &[
         include_str!("../../../migrations/sqlite/0005_life_uncertainty_and_usage.sql"),
     ),
     (6, "alerts", include_str!("../../../migrations/sqlite/0006_alerts.sql")),
+    (
+        7,
+        "asset_twin",
+        include_str!("../../../migrations/sqlite/0007_asset_twin.sql"),
+    ),
 ];
 
 /// `(version, name, SQL)` of every PostgreSQL migration.
@@ -67,6 +72,11 @@ const POSTGRES: &[(i64, &str, &str)] = &[
         6,
         "alerts",
         include_str!("../../../migrations/postgres/0006_alerts.sql"),
+    ),
+    (
+        7,
+        "asset_twin",
+        include_str!("../../../migrations/postgres/0007_asset_twin.sql"),
     ),
 ];
 

@@ -6,12 +6,14 @@
 
 mod alerts;
 mod assets;
+mod calibrations;
 mod duty_cycles;
 mod error;
 mod fatigue;
 mod idempotency;
 mod ids;
 mod leases;
+mod machine_versions;
 mod machines;
 mod migrations;
 mod recordings;
@@ -28,6 +30,10 @@ use sqlx::{AnyPool, ConnectOptions};
 
 pub use alerts::{Alert, AlertThresholds, Webhook};
 pub use assets::{Asset, NewAsset};
+pub use calibrations::{
+    CalibrationJob, CalibrationTrigger, NewCalibration, RecalibrationPolicy, finish_calibration_in,
+    requeue_runs_from_in,
+};
 pub use duty_cycles::{DutyCycleRecord, NewDutyCycle, StoredChannels};
 pub use error::StoreError;
 pub use fatigue::{
@@ -36,7 +42,10 @@ pub use fatigue::{
 };
 pub use idempotency::{Idempotency, KeyReuse};
 pub use ids::{new_id, new_key, now_ms, sha256_hex, sha256_hex_of};
-pub use leases::{Lease, finish_run_in, renew_lease_in};
+pub use leases::{JobTable, Lease, finish_run_in, renew_in, renew_lease_in};
+pub use machine_versions::{
+    MachineVersion, NewMachineVersion, VersionOrigin, add_machine_version_in, machine_versions_in, version_for,
+};
 pub use machines::StoredMachine;
 pub use recordings::{RECORDING_CHUNK_BYTES, put_recording_in};
 pub use runs::{Run, RunStatus};

@@ -17,7 +17,7 @@ pub enum RunStatus {
 }
 
 impl RunStatus {
-    fn parse(text: &str) -> Result<Self, StoreError> {
+    pub(super) fn parse(text: &str) -> Result<Self, StoreError> {
         Ok(match text {
             "queued" => RunStatus::Queued,
             "running" => RunStatus::Running,
@@ -44,10 +44,12 @@ pub struct Run {
     pub created_ms: i64,
     pub started_ms: Option<i64>,
     pub finished_ms: Option<i64>,
+    /// The asset's machine version it was last simulated with.
+    pub machine_version: Option<i64>,
 }
 
 const COLUMNS: &str = "id, tenant_id, asset_id, duty_cycle_id, status, reason, progress, summary, attempts, \
-                       created_ms, started_ms, finished_ms";
+                       created_ms, started_ms, finished_ms, machine_version";
 
 fn run(r: &AnyRow) -> Result<Run, StoreError> {
     Ok(Run {
@@ -63,6 +65,7 @@ fn run(r: &AnyRow) -> Result<Run, StoreError> {
         created_ms: r.get(9),
         started_ms: r.get(10),
         finished_ms: r.get(11),
+        machine_version: r.get(12),
     })
 }
 
@@ -98,6 +101,32 @@ impl Store {
         .fetch_all(&self.pool)
         .await?;
         rows.iter().map(run).collect()
+    }
+
+    /// Records the machine version of a run `worker` holds; false when it no longer holds it.
+    pub async fn set_run_machine_version(&self, id: &str, worker: &str, version: i64) -> Result<bool, StoreError> {
+        let done = sqlx::query(
+            "UPDATE runs SET machine_version = $1 WHERE id = $2 AND status = 'running' AND claimed_by = $3",
+        )
+        .bind(version)
+        .bind(id)
+        .bind(worker)
+        .execute(&self.pool)
+        .await?;
+        Ok(done.rows_affected() == 1)
+    }
+
+    /// Queues a done run again (its machine version is no longer the one
+    /// valid for its duty cycle); false when it is not done.
+    pub async fn requeue_done_run(&self, id: &str) -> Result<bool, StoreError> {
+        let done = sqlx::query(
+            "UPDATE runs SET status = 'queued', claimed_by = NULL, lease_expires_ms = NULL, progress = 0 \
+             WHERE id = $1 AND status = 'done'",
+        )
+        .bind(id)
+        .execute(&self.pool)
+        .await?;
+        Ok(done.rows_affected() == 1)
     }
 
     /// The oldest queued run ids (at most `limit`).

@@ -28,14 +28,15 @@ use crate::machine::{Machine, MachineDescription};
 use crate::model::{Interpolation, ModelParameter, ParameterTerm, Signal, SignalId, Weight};
 use crate::solve::State;
 
+use super::super::cancel::CancelFlag;
 use super::super::duty_cycle::DutyCycle;
 use super::super::error::RunError;
 use super::super::options::RunOptions;
 use super::super::payload::{PayloadReport, PayloadSource};
 use super::super::run::{prepare, run_prepared, start_state_prepared};
 use super::super::sensor_fit::{interpolate, noise_sd};
-use super::CalibrationError;
 use super::least_squares::Residuals;
+use super::{CalibrationError, CalibrationProgress};
 
 /// Length of the batches of the covariance (least_squares module docs), s:
 /// a few times the pressure transients after a valve event and shorter
@@ -47,7 +48,7 @@ const START_STEP: f64 = 1e-4;
 
 /// Smallest channel weight as a share of the measured range (a channel
 /// without noise is not given an infinite weight).
-const MIN_SIGMA_SHARE: f64 = 1e-3;
+pub const MIN_SIGMA_SHARE: f64 = 1e-3;
 
 fn build(description: MachineDescription) -> Result<Machine, RunError> {
     let name = description.name.clone();
@@ -126,6 +127,12 @@ pub(crate) struct Problem<'a> {
     pub duties: Vec<Duty>,
     pub channels: Vec<ChannelStats>,
     pub deadline: Option<Instant>,
+    /// Raised from outside to stop the calibration within one output row.
+    pub cancel: Option<CancelFlag>,
+    /// Told after every step of every run.
+    pub observer: &'a mut dyn FnMut(CalibrationProgress),
+    /// Evaluations (passes over every duty cycle) finished.
+    pub evaluations: usize,
     pub runs: usize,
     /// Lift masses estimated jointly, after the file's parameters in `theta`.
     pub lifts: Vec<LiftParameter>,
@@ -376,10 +383,27 @@ impl Problem<'_> {
                 },
                 initial_sensitivities: initial,
                 wall_time_limit: self.deadline.map(|d| d.saturating_duration_since(Instant::now())),
+                cancel: self.cancel.clone(),
                 ..RunOptions::default()
             };
-            let out =
-                run_prepared(&machine, Some(data), reports, &options, &mut |_| {}, Instant::now()).map_err(tag)?;
+            let (evaluations, duties) = (self.evaluations, self.duties.len());
+            let observer = &mut *self.observer;
+            let out = run_prepared(
+                &machine,
+                Some(data),
+                reports,
+                &options,
+                &mut |p| {
+                    observer(CalibrationProgress {
+                        evaluations,
+                        duty: di,
+                        duties,
+                        run_fraction: p.fraction(),
+                    })
+                },
+                Instant::now(),
+            )
+            .map_err(tag)?;
             self.runs += 1;
             let t_end = *out.time_s.last().unwrap_or(&0.0);
             let this_base = block_base;
@@ -430,6 +454,7 @@ impl Problem<'_> {
                 }
             }
         }
+        self.evaluations += 1;
         Ok(Residuals {
             r,
             jacobian: jacobian.then_some(jac),

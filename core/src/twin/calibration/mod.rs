@@ -28,8 +28,10 @@ use thiserror::Error;
 use crate::machine::calibration::{Binding, BindingError, CalibrationResultSpec, ChannelFitSpec, PriorSpec, bind, get};
 use crate::machine::{Machine, MachineDescription, MachineError};
 
+use super::cancel::CancelFlag;
 use super::duty_cycle::DutyCycle;
 use super::error::RunError;
+pub use evaluation::MIN_SIGMA_SHARE;
 use evaluation::{Duty, Problem};
 use least_squares::{Bounds, Failure, Settings, minimize};
 
@@ -63,6 +65,44 @@ pub struct CalibrationOptions {
     pub max_iterations: usize,
     /// Wall-clock limit of the whole calibration.
     pub wall_time_limit: Option<Duration>,
+    /// Raised from outside to stop the calibration within one output row
+    /// of its current run ([`CalibrationError::Cancelled`]).
+    pub cancel: Option<CancelFlag>,
+}
+
+/// Where a calibration is: the iteration needs an unknown number of
+/// evaluations (a pass of runs over every duty cycle with their
+/// sensitivities), about two per Levenberg-Marquardt iteration.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CalibrationProgress {
+    /// Evaluations finished.
+    pub evaluations: usize,
+    /// The duty cycle being run (index into the calibration's duty cycles).
+    pub duty: usize,
+    /// Number of duty cycles.
+    pub duties: usize,
+    /// Share of the current run done.
+    pub run_fraction: f64,
+}
+
+/// Evaluations a calibration typically needs (measured on the cmm-lift:
+/// 4-8), the scale of [`CalibrationProgress::fraction`].
+const TYPICAL_EVALUATIONS: f64 = 6.0;
+
+impl CalibrationProgress {
+    /// Evaluations done, counting the current one's share.
+    pub fn evaluations_done(&self) -> f64 {
+        let duties = self.duties.max(1) as f64;
+        self.evaluations as f64 + (self.duty as f64 + self.run_fraction.clamp(0.0, 1.0)) / duties
+    }
+
+    /// A share of the work done that only grows and reaches 1 only when the
+    /// calibration ends: against the typical number of evaluations while
+    /// below it, then approaching 1 one evaluation at a time.
+    pub fn fraction(&self) -> f64 {
+        let done = self.evaluations_done();
+        (done / TYPICAL_EVALUATIONS.max(done + 1.0)).min(0.99)
+    }
 }
 
 impl Default for CalibrationOptions {
@@ -72,6 +112,7 @@ impl Default for CalibrationOptions {
             parameters: Vec::new(),
             max_iterations: 15,
             wall_time_limit: None,
+            cancel: None,
         }
     }
 }
@@ -194,6 +235,9 @@ pub enum CalibrationError {
         /// `path: step` per parameter.
         steps: String,
     },
+    /// The cancel flag was raised.
+    #[error("calibration stopped on request")]
+    Cancelled,
     /// A run failed.
     #[error("run of duty cycle {duty}: {source}")]
     Run {
@@ -209,6 +253,31 @@ pub fn calibrate(
     description: &MachineDescription,
     duties: &[(String, DutyCycle)],
     options: &CalibrationOptions,
+) -> Result<Calibration, CalibrationError> {
+    calibrate_observed(description, duties, options, &mut |_| {})
+}
+
+/// [`calibrate`], telling `observer` where it is after every step of every run.
+pub fn calibrate_observed(
+    description: &MachineDescription,
+    duties: &[(String, DutyCycle)],
+    options: &CalibrationOptions,
+    observer: &mut dyn FnMut(CalibrationProgress),
+) -> Result<Calibration, CalibrationError> {
+    calibrate_inner(description, duties, options, observer).map_err(|e| match e {
+        CalibrationError::Run {
+            source: RunError::Cancelled { .. },
+            ..
+        } => CalibrationError::Cancelled,
+        other => other,
+    })
+}
+
+fn calibrate_inner(
+    description: &MachineDescription,
+    duties: &[(String, DutyCycle)],
+    options: &CalibrationOptions,
+    observer: &mut dyn FnMut(CalibrationProgress),
 ) -> Result<Calibration, CalibrationError> {
     let started = Instant::now();
     let machine = Machine::build(description.clone())?;
@@ -254,6 +323,9 @@ pub fn calibrate(
         duties: duties.iter().map(|(n, d)| Duty::new(n.clone(), d.clone())).collect(),
         channels: Vec::new(),
         deadline: options.wall_time_limit.map(|d| started + d),
+        cancel: options.cancel.clone(),
+        observer,
+        evaluations: 0,
         runs: 0,
         lifts: Vec::new(),
     };
