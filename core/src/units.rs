@@ -207,6 +207,40 @@ impl Unit {
         (value - o) / f
     }
 
+    /// The symbol people read (`MPa`, `l/min`, `°C`).
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Unit::Second => "s",
+            Unit::Millisecond => "ms",
+            Unit::Metre => "m",
+            Unit::Millimetre => "mm",
+            Unit::Centimetre => "cm",
+            Unit::Pascal => "Pa",
+            Unit::Kilopascal => "kPa",
+            Unit::Megapascal => "MPa",
+            Unit::Bar => "bar",
+            Unit::CubicMetrePerSecond => "m³/s",
+            Unit::LitrePerMinute => "l/min",
+            Unit::CubicMetre => "m³",
+            Unit::Litre => "l",
+            Unit::CubicCentimetre => "cm³",
+            Unit::Newton => "N",
+            Unit::Kilonewton => "kN",
+            Unit::Kilogram => "kg",
+            Unit::Radian => "rad",
+            Unit::Degree => "°",
+            Unit::MetrePerSecond => "m/s",
+            Unit::MillimetrePerSecond => "mm/s",
+            Unit::Percent => "%",
+            Unit::Fraction => "-",
+            Unit::Celsius => "°C",
+            Unit::Kelvin => "K",
+            Unit::Hertz => "Hz",
+            Unit::Volt => "V",
+            Unit::Milliampere => "mA",
+        }
+    }
+
     /// The suffix written in names (`bar`, `lpm`, `mm`).
     pub fn suffix(self) -> &'static str {
         SUFFIXES.iter().find(|(_, u)| *u == self).map_or("", |(s, _)| *s)

@@ -178,6 +178,7 @@ fn demo_data() -> MemoryDashboardData {
             working_period_used: Some(0.0139),
         }),
         as_of: "2026-12-21".into(),
+        twin: demo_twin(),
     };
     let run_view = RunView {
         tenant: tenant.clone(),
@@ -220,6 +221,63 @@ fn demo_data() -> MemoryDashboardData {
             fleet,
             assets: vec![asset],
             runs: vec![run_view],
+        }],
+    }
+}
+
+/// A twin calibrated every second month while air enters the oil: the bulk
+/// modulus falls from 1100 to 760 MPa, the fourth calibration because the
+/// fit degraded, and the pressure fit per run returns below the threshold
+/// after each calibration.
+fn demo_twin() -> TwinView {
+    let month = 30.0 * 86_400.0;
+    let start = 1_736_899_200.0;
+    let calibrations = [1100.0, 1020.0, 930.0, 840.0, 760.0]
+        .iter()
+        .enumerate()
+        .map(|(k, &b)| CalibrationEntry {
+            id: format!("cal-{k}"),
+            trigger: if k == 3 { "fit_degraded" } else { "request" }.into(),
+            status: RunStatus::Done,
+            time_unix_s: start + 2.0 * k as f64 * month,
+            progress: 1.0,
+            duty_cycles: 3,
+            result_version: Some(k as i64 + 2),
+            reason: None,
+            parameters: vec![
+                ParameterEstimate {
+                    path: "fluid.bulk_modulus_mpa".into(),
+                    estimate: b,
+                    standard_error: 6.0 + k as f64,
+                },
+                ParameterEstimate {
+                    path: "sensors.p-lift-a.offset".into(),
+                    estimate: 0.6 * k as f64,
+                    standard_error: 0.03,
+                },
+            ],
+            channels: vec![ChannelFit {
+                channel: "p_lift_a_bar".into(),
+                noise_sd: 0.5,
+                rms_before: 1.1 + 0.4 * k as f64,
+                rms_after: 0.55,
+            }],
+        })
+        .collect();
+    TwinView {
+        machine_version: Some(6),
+        version_origin: Some("calibration".into()),
+        versions: 6,
+        recalibration: Some((2.0, 3)),
+        calibrations,
+        sensor_fits: vec![SensorFitHistory {
+            sensor: "lift cylinder A pressure".into(),
+            points: (0..9)
+                .map(|d| {
+                    let t = start + d as f64 * month;
+                    (t, if d == 6 { 3.4 } else { 1.0 + 0.25 * (d % 2) as f64 })
+                })
+                .collect(),
         }],
     }
 }
@@ -398,13 +456,22 @@ fn dashboard_renders_in_headless_chromium() {
     let asset = dump_dom(&profile, &format!("{base}/assets/asset-0"));
     assert_eq!(
         asset.matches("<svg").count(),
-        5,
-        "damage, payload per lift, stress, rainflow, comparison charts"
+        8,
+        "damage, payload per lift, two calibrated parameters, fit per run, stress, rainflow, comparison charts"
     );
     let paths = series_paths(&asset);
-    // Two damage histories, the payload per lift, one stress series,
-    // measured and model pressure.
-    assert_eq!(paths.len(), 6, "{paths:?}");
+    // Two damage histories, the payload per lift, the two parameters'
+    // estimates, the fit per run, one stress series, measured and model pressure.
+    assert_eq!(paths.len(), 9, "{paths:?}");
+    for text in [
+        "machine version 6 of 6, calibrated",
+        "fluid.bulk_modulus_mpa = 760 ± 20",
+        "the fit degraded",
+        "Calibrated fluid.bulk_modulus_mpa",
+        "recalibration threshold",
+    ] {
+        assert!(asset.contains(text), "asset page lacks {text}");
+    }
     assert!(paths.iter().all(|d| d.starts_with('M') && d.contains('L')));
     assert!(asset.contains(r#"class="band""#) && asset.contains(r#"class="bar""#));
     assert!(!asset.contains("NaN"));
@@ -425,13 +492,20 @@ fn dashboard_renders_in_headless_chromium() {
         let phone = screenshot(&profile, &url, &out_dir.join(format!("{page}-phone.png")), 390, 844);
         eprintln!("screenshots: {} {}", desktop.display(), phone.display());
     }
-    // A long phone screenshot shows the whole asset page.
+    // Long screenshots show the whole asset page.
+    screenshot(
+        &profile,
+        &format!("{base}/assets/asset-0"),
+        &out_dir.join("asset-desktop-full.png"),
+        1280,
+        3600,
+    );
     screenshot(
         &profile,
         &format!("{base}/assets/asset-0"),
         &out_dir.join("asset-phone-full.png"),
         390,
-        3200,
+        5200,
     );
 }
 

@@ -1,5 +1,6 @@
 //! The asset page: a warning when the twin does not follow the machine,
-//! life per hot spot, damage over time, payload per lift, and of the last run
+//! life per hot spot, damage over time, payload per lift, the twin
+//! (machine version, calibration history, fit per sensor), and of the last run
 //! the hot-spot stress series, the rainflow range histogram and the
 //! model-vs-measured pressures and strokes.
 
@@ -10,6 +11,7 @@ use super::histogram_chart::{Bar, Histogram};
 use super::line_chart::{ChartSeries, LineChart, LineStyle, ReferenceLine, Shape};
 use super::number_format::{MISSING, fixed, hours, percent};
 use super::page_layout::{cell, meter, page, status_badge};
+use super::twin_section::twin_section;
 use super::view_model::{AssetView, DecimatedSeries, DutyView, LastRunView, RangeHistogram, SensorComparison};
 
 /// The HTML of an asset page.
@@ -43,6 +45,7 @@ pub fn asset_page(view: &AssetView) -> String {
         body.push_str(&lift_chart(view));
     }
     body.push_str("</div>");
+    body.push_str(&twin_section(&view.twin));
     match &view.last_run {
         Some(run) => body.push_str(&last_run_section(run)),
         None => body.push_str(r#"<h2>Last run</h2><p class="notice">No finished run yet.</p>"#),

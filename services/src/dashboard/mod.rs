@@ -25,6 +25,7 @@ mod run_page;
 mod scale;
 mod session;
 mod store_data;
+mod twin_section;
 pub mod view_model;
 
 #[cfg(test)]

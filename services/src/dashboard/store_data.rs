@@ -13,9 +13,9 @@ use hydrotwin_core::units::Unit;
 use super::calendar::timestamp_of_unix_ms;
 use super::data_source::{DashboardData, DataSourceError};
 use super::view_model::{
-    AssetView, DamageHistory, DamagePoint, DecimatedSeries, DriveModeRow, DutyView, FleetRow, FleetView, HotSpotLife,
-    HotSpotRunRow, LastRunView, LifeFigures, LiftPoint, RangeBin, RangeHistogram, RunLink, RunStatus, RunView,
-    SensorComparison, SensorFitRow, Tenant,
+    AssetView, CalibrationEntry, ChannelFit, DamageHistory, DamagePoint, DecimatedSeries, DriveModeRow, DutyView,
+    FleetRow, FleetView, HotSpotLife, HotSpotRunRow, LastRunView, LifeFigures, LiftPoint, ParameterEstimate, RangeBin,
+    RangeHistogram, RunLink, RunStatus, RunView, SensorComparison, SensorFitHistory, SensorFitRow, Tenant, TwinView,
 };
 use crate::api::{cycles_of, range_histogram, today};
 use crate::jobs::{self, RunSummary};
@@ -348,6 +348,7 @@ impl DashboardData for StoreDashboardData {
             unfollowed_sensors,
             duty: Some(duty),
             as_of: today().to_string(),
+            twin: self.twin(&asset.id, &runs, &run_start).await?,
         }))
     }
 
@@ -429,6 +430,123 @@ impl DashboardData for StoreDashboardData {
                 .unwrap_or_default(),
             payloads: summary.map(|s| s.payloads.clone()).unwrap_or_default(),
         }))
+    }
+}
+
+impl StoreDashboardData {
+    /// The asset's twin: its latest run's machine version, the
+    /// calibrations and the misfit ratio per sensor over its finished runs.
+    async fn twin(
+        &self,
+        asset: &str,
+        runs: &[Run],
+        run_start: &std::collections::HashMap<&str, f64>,
+    ) -> Result<TwinView, DataSourceError> {
+        let versions = self.store.machine_versions(asset).await.map_err(failed)?;
+        let mut done: Vec<(&Run, f64)> = runs
+            .iter()
+            .filter(|r| r.status == store::RunStatus::Done)
+            .filter_map(|r| run_start.get(r.id.as_str()).map(|&t| (r, t)))
+            .collect();
+        done.sort_by(|a, b| a.1.total_cmp(&b.1));
+        let machine_version = done.last().and_then(|(r, _)| r.machine_version);
+        let version_origin = machine_version
+            .and_then(|n| versions.iter().find(|v| v.version == n))
+            .map(|v| {
+                if v.origin == store::VersionOrigin::File {
+                    "file"
+                } else {
+                    "calibration"
+                }
+                .to_string()
+            });
+        let mut sensor_fits: Vec<SensorFitHistory> = Vec::new();
+        for (run, start) in &done {
+            let Some(summary) = summary_of(run) else { continue };
+            for f in summary.sensors.iter().filter(|f| f.samples > 0) {
+                let one = RunSummary {
+                    sensors: vec![f.clone()],
+                    ..summary.clone()
+                };
+                let Some(ratio) = crate::twin::fit_ratio(&one) else {
+                    continue;
+                };
+                match sensor_fits.iter_mut().find(|h| h.sensor == f.sensor) {
+                    Some(h) => h.points.push((*start, ratio)),
+                    None => sensor_fits.push(SensorFitHistory {
+                        sensor: f.sensor.clone(),
+                        points: vec![(*start, ratio)],
+                    }),
+                }
+            }
+        }
+        let calibrations = self
+            .store
+            .calibrations_of_asset(asset)
+            .await
+            .map_err(failed)?
+            .into_iter()
+            .map(calibration_entry)
+            .collect();
+        let recalibration = self
+            .store
+            .recalibration_policy(asset)
+            .await
+            .map_err(failed)?
+            .map(|p| (p.fit_ratio, p.duty_cycles));
+        Ok(TwinView {
+            machine_version,
+            version_origin,
+            versions: versions.len(),
+            recalibration,
+            calibrations,
+            sensor_fits,
+        })
+    }
+}
+
+/// A stored calibration as the asset page shows it.
+fn calibration_entry(job: store::CalibrationJob) -> CalibrationEntry {
+    let report: Option<crate::twin::CalibrationReport> = job.report.and_then(|r| serde_json::from_value(r).ok());
+    CalibrationEntry {
+        trigger: match job.trigger {
+            store::CalibrationTrigger::Request => "request",
+            store::CalibrationTrigger::FitDegraded => "fit_degraded",
+        }
+        .to_string(),
+        status: status(job.status),
+        time_unix_s: job.finished_ms.unwrap_or(job.created_ms) as f64 * 1e-3,
+        progress: job.progress,
+        duty_cycles: job.duty_cycle_ids.len(),
+        result_version: job.result_version,
+        reason: job.reason,
+        parameters: report
+            .as_ref()
+            .map(|r| {
+                r.parameters
+                    .iter()
+                    .map(|p| ParameterEstimate {
+                        path: p.path.clone(),
+                        estimate: p.estimate,
+                        standard_error: p.standard_error,
+                    })
+                    .collect()
+            })
+            .unwrap_or_default(),
+        channels: report
+            .map(|r| {
+                r.channels
+                    .iter()
+                    .map(|c| ChannelFit {
+                        channel: c.channel.clone(),
+                        noise_sd: c.noise_sd,
+                        rms_before: c.rms_before,
+                        rms_after: c.rms_after,
+                    })
+                    .collect()
+            })
+            .unwrap_or_default(),
+        id: job.id,
     }
 }
 

@@ -102,6 +102,69 @@ pub struct AssetView {
     /// The day the figures are as of (`YYYY-MM-DD`, UTC).
     #[serde(default)]
     pub as_of: String,
+    /// The asset's twin: machine versions, calibrations, fit per sensor.
+    #[serde(default)]
+    pub twin: TwinView,
+}
+
+/// The twin of an asset: which machine version it runs, how it was
+/// calibrated over time (wear shows as a trend of the estimates), and how
+/// well the model follows each sensor run by run.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct TwinView {
+    /// The version of the latest duty cycle's run, and where it came from
+    /// (`file` or `calibration`).
+    pub machine_version: Option<i64>,
+    pub version_origin: Option<String>,
+    pub versions: usize,
+    /// The automatic recalibration: misfit ratio and duty cycles (none: off).
+    pub recalibration: Option<(f64, i64)>,
+    /// Oldest first.
+    pub calibrations: Vec<CalibrationEntry>,
+    /// Per sensor: RMS error over the noise in each finished run, in time order.
+    pub sensor_fits: Vec<SensorFitHistory>,
+}
+
+/// One calibration of the asset.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CalibrationEntry {
+    pub id: String,
+    /// `request` or `fit_degraded`.
+    pub trigger: String,
+    pub status: RunStatus,
+    /// When it finished (else when it was asked for), Unix s.
+    pub time_unix_s: f64,
+    pub progress: f64,
+    pub duty_cycles: usize,
+    pub result_version: Option<i64>,
+    pub reason: Option<String>,
+    pub parameters: Vec<ParameterEstimate>,
+    pub channels: Vec<ChannelFit>,
+}
+
+/// A calibrated parameter, in the unit of its field in the machine file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ParameterEstimate {
+    pub path: String,
+    pub estimate: f64,
+    pub standard_error: f64,
+}
+
+/// A channel's RMS error before and after a calibration, with its noise.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ChannelFit {
+    pub channel: String,
+    pub noise_sd: f64,
+    pub rms_before: f64,
+    pub rms_after: f64,
+}
+
+/// How well the model followed one sensor run by run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SensorFitHistory {
+    pub sensor: String,
+    /// `(duty cycle start, Unix s; RMS error / noise)`.
+    pub points: Vec<(f64, f64)>,
 }
 
 /// Usage and duty classification of an asset (`GET /api/v1/assets/{id}/life`).

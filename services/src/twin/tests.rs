@@ -433,6 +433,17 @@ async fn the_twin_recalibrates_itself_and_follows_an_aerated_machine() {
             .iter()
             .all(|r| r.status == RunStatus::Done)
     );
+    let (_, doc) = call(&app, "GET", "/api/v1/openapi.json", &key, None).await;
+    for (path, method) in [
+        ("/api/v1/assets/{id}/calibrations", "post"),
+        ("/api/v1/assets/{id}/calibrations", "get"),
+        ("/api/v1/calibrations/{id}", "get"),
+        ("/api/v1/assets/{id}/machine-versions", "get"),
+        ("/api/v1/assets/{id}/machine-versions/{version}", "get"),
+        ("/api/v1/assets/{id}/recalibration", "put"),
+    ] {
+        assert!(doc["paths"][path][method].is_object(), "OpenAPI has {method} {path}");
+    }
     stop.send(true).unwrap();
     let _ = pool.await;
 }

@@ -167,6 +167,53 @@ pub fn asset() -> AssetView {
             working_period_used: Some(0.1134),
         }),
         as_of: "2026-12-21".into(),
+        twin: twin(),
+    }
+}
+
+/// A twin calibrated twice, the second time because the fit degraded.
+pub fn twin() -> TwinView {
+    let calibration = |id: &str, trigger: &str, t: f64, b: f64, version: i64| CalibrationEntry {
+        id: id.into(),
+        trigger: trigger.into(),
+        status: RunStatus::Done,
+        time_unix_s: t,
+        progress: 1.0,
+        duty_cycles: 3,
+        result_version: Some(version),
+        reason: None,
+        parameters: vec![
+            ParameterEstimate {
+                path: "fluid.bulk_modulus_mpa".into(),
+                estimate: b,
+                standard_error: 0.64,
+            },
+            ParameterEstimate {
+                path: format!("sensors.p_lift_a {HOSTILE}.offset"),
+                estimate: 3.02,
+                standard_error: 0.025,
+            },
+        ],
+        channels: vec![ChannelFit {
+            channel: format!("p_lift_a {HOSTILE}"),
+            noise_sd: 0.49,
+            rms_before: 3.21,
+            rms_after: 0.57,
+        }],
+    };
+    TwinView {
+        machine_version: Some(3),
+        version_origin: Some("calibration".into()),
+        versions: 3,
+        recalibration: Some((2.0, 3)),
+        calibrations: vec![
+            calibration("c1", "request", 1_740_000_000.0, 1010.0, 2),
+            calibration("c2", "fit_degraded", 1_772_359_200.0, 734.1, 3),
+        ],
+        sensor_fits: vec![SensorFitHistory {
+            sensor: format!("p_lift_a {HOSTILE}"),
+            points: vec![(1_740_000_000.0, 1.1), (1_760_000_000.0, 6.5), (1_772_359_200.0, 1.2)],
+        }],
     }
 }
 

@@ -49,7 +49,8 @@ fn empty_fleet_page_says_so() {
 fn asset_page_shows_life_and_the_last_run_charts() {
     let html = asset_page(&fixture::asset());
     assert_safe(&html);
-    assert_eq!(html.matches(r#"<figure class="chart">"#).count(), 5);
+    // and the twin's: two calibrated parameters and the fit per run
+    assert_eq!(html.matches(r#"<figure class="chart">"#).count(), 8);
     assert!(html.contains("The twin does not follow this machine"));
     for caption in [
         "Payload per lift",
@@ -112,6 +113,36 @@ fn asset_page_without_runs_shows_empty_states() {
     assert!(html.contains("No hot spots have been assessed yet"));
     assert!(html.contains("No data"));
     assert!(!html.contains("NaN"));
+}
+
+/// The twin section: the version in use, the policy, the calibrations newest
+/// first with their estimates and fits, a trend chart per parameter and the
+/// fit per run; a twin never calibrated says how to calibrate it.
+#[test]
+fn asset_page_shows_the_twin_and_its_calibration_history() {
+    let html = asset_page(&fixture::asset());
+    assert_safe(&html);
+    assert!(html.contains("machine version 3 of 3, calibrated against this machine"));
+    assert!(html.contains("more than 2.0 times a sensor&#39;s noise"));
+    let newest = html
+        .find("fluid.bulk_modulus_mpa = 734.10 &plusmn; 1.28")
+        .expect("the newest estimate");
+    let oldest = html
+        .find("fluid.bulk_modulus_mpa = 1010.00 &plusmn; 1.28")
+        .expect("the oldest estimate");
+    assert!(newest < oldest, "newest calibration first");
+    assert!(html.contains("the fit degraded"));
+    assert!(html.contains("3.21 &rarr; 0.57 (0.49)"));
+    assert!(html.contains("Calibrated fluid.bulk_modulus_mpa") && html.contains("estimate [MPa]"));
+    assert!(html.contains("Model vs measured, per run") && html.contains("recalibration threshold"));
+
+    let fresh = AssetView {
+        twin: Default::default(),
+        ..fixture::asset()
+    };
+    let html = asset_page(&fresh);
+    assert!(html.contains("Not calibrated yet: POST /api/v1/assets/{id}/calibrations"));
+    assert!(html.contains("Automatic recalibration is off"));
 }
 
 /// Status, progress, drive modes, fits and per-hot-spot results; a failure shows its reason.
