@@ -52,7 +52,7 @@ pub use runs::{Run, RunStatus};
 pub use sensor_series::{SensorSeries, put_sensor_series_in};
 pub use series::{CHUNK_SAMPLES, decode_f64, encode_f64};
 pub use tenants::Tenant;
-pub use usage::HourMeterReading;
+pub use usage::{HourMeterReading, set_calibration_uncertainty_in};
 
 /// Which database a store runs on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

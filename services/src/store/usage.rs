@@ -49,16 +49,7 @@ impl Store {
     /// Sets the relative standard uncertainty of a hot spot's stress scale
     /// from the asset's calibrated parameters.
     pub async fn set_calibration_uncertainty(&self, asset: &str, hot_spot: &str, sd: f64) -> Result<(), StoreError> {
-        sqlx::query(
-            "INSERT INTO calibration_uncertainty (asset_id, hot_spot, stress_scale_sd) VALUES ($1, $2, $3) \
-             ON CONFLICT (asset_id, hot_spot) DO UPDATE SET stress_scale_sd = excluded.stress_scale_sd",
-        )
-        .bind(asset)
-        .bind(hot_spot)
-        .bind(sd)
-        .execute(&self.pool)
-        .await?;
-        Ok(())
+        set_calibration_uncertainty_in(&mut *self.pool.acquire().await?, asset, hot_spot, sd).await
     }
 
     /// `(hot spot, relative sd)` of every hot spot with a calibration uncertainty.
@@ -71,4 +62,23 @@ impl Store {
         .await?;
         Ok(rows.iter().map(|r| (r.get(0), r.get(1))).collect())
     }
+}
+
+/// Sets a hot spot's calibration uncertainty inside `conn`'s transaction.
+pub async fn set_calibration_uncertainty_in(
+    conn: &mut sqlx::AnyConnection,
+    asset: &str,
+    hot_spot: &str,
+    sd: f64,
+) -> Result<(), StoreError> {
+    sqlx::query(
+        "INSERT INTO calibration_uncertainty (asset_id, hot_spot, stress_scale_sd) VALUES ($1, $2, $3) \
+         ON CONFLICT (asset_id, hot_spot) DO UPDATE SET stress_scale_sd = excluded.stress_scale_sd",
+    )
+    .bind(asset)
+    .bind(hot_spot)
+    .bind(sd)
+    .execute(&mut *conn)
+    .await?;
+    Ok(())
 }

@@ -3,18 +3,21 @@
 //! (`core::twin::calibration`), under a lease renewed while it runs; the
 //! result becomes a new machine version valid from the earliest of them,
 //! and the runs of the duty cycles from that instant on are queued again,
-//! all in one transaction.
+//! all in one transaction, with the uncertainty the estimates leave in each
+//! hot spot's stresses (the life band's u_cal).
 
 use hydrotwin_core::machine::{Format, MachineDescription};
 use hydrotwin_core::twin::CancelFlag;
-use hydrotwin_core::twin::calibration::{CalibrationError, CalibrationOptions, calibrate_observed};
+use hydrotwin_core::twin::calibration::{
+    CalibrationError, CalibrationOptions, calibrate_observed, stress_scale_uncertainty,
+};
 
 use super::calibration_report::CalibrationReport;
 use super::versions::{asset_versions, version_format};
 use crate::jobs::{Progress, keep_lease, report_progress};
 use crate::store::{
     CalibrationJob, JobTable, Lease, NewMachineVersion, Store, VersionOrigin, add_machine_version_in,
-    finish_calibration_in, renew_in, requeue_runs_from_in, version_for,
+    finish_calibration_in, renew_in, requeue_runs_from_in, set_calibration_uncertainty_in, version_for,
 };
 
 /// How a claimed calibration ended for this worker.
@@ -102,20 +105,30 @@ async fn calibrate_and_store(
         cancel: Some(cancel.clone()),
         ..CalibrationOptions::default()
     };
+    // the stress uncertainty is taken over the latest duty cycle
+    duties.sort_by(|a, b| a.start_s.total_cmp(&b.start_s));
     let named: Vec<(String, _)> = duties.into_iter().map(|d| (d.id, d.duty)).collect();
     let fraction = progress.clone();
     let result = tokio::task::spawn_blocking(move || {
-        calibrate_observed(&description, &named, &options, &mut |p| fraction.set(p.fraction()))
+        let c = calibrate_observed(&description, &named, &options, &mut |p| fraction.set(p.fraction()))?;
+        let latest = &named.last().expect("at least one duty cycle").1;
+        let u = stress_scale_uncertainty(&c, latest).map_err(|source| CalibrationError::Run {
+            duty: named.last().map_or_else(String::new, |n| n.0.clone()),
+            source,
+        })?;
+        Ok::<_, CalibrationError>((c, u))
     })
     .await;
     reporter.abort();
-    let calibration = match result {
+    let (calibration, uncertainty) = match result {
         Ok(Ok(c)) => c,
         Ok(Err(CalibrationError::Cancelled)) => return Ok(None),
         Ok(Err(e)) => return Err(format!("calibration: {e}")),
         Err(join) => return Err(format!("the calibration stopped unexpectedly: {join}")),
     };
-    let report = serde_json::to_value(CalibrationReport::of(&calibration)).map_err(|e| e.to_string())?;
+    let mut report = CalibrationReport::of(&calibration);
+    report.stress_scale_uncertainty = uncertainty.iter().cloned().collect();
+    let report = serde_json::to_value(report).map_err(|e| e.to_string())?;
     let text = calibration.description.to_text(Format::Toml);
 
     let mut tx = store.pool().begin().await.map_err(|e| e.to_string())?;
@@ -139,6 +152,11 @@ async fn calibrate_and_store(
     let requeued = requeue_runs_from_in(&mut tx, &asset.id, Some(first))
         .await
         .map_err(db)?;
+    for (hot_spot, u) in &uncertainty {
+        set_calibration_uncertainty_in(&mut tx, &asset.id, hot_spot, *u)
+            .await
+            .map_err(db)?;
+    }
     if !finish_calibration_in(&mut tx, id, &lease.worker, &report, version)
         .await
         .map_err(db)?

@@ -3,6 +3,8 @@
 //! without the machine file).
 
 use hydrotwin_core::twin::calibration::Calibration;
+use std::collections::BTreeMap;
+
 use serde::{Deserialize, Serialize};
 
 /// One parameter's estimate, in the unit of its field in the machine file.
@@ -67,6 +69,11 @@ pub struct CalibrationReport {
     pub warnings: Vec<String>,
     pub channels: Vec<ChannelFitReport>,
     pub lifts: Vec<LiftReport>,
+    /// Per hot spot, the relative standard uncertainty of its stress scale
+    /// that the estimates leave (`core::twin::calibration::stress_scale_uncertainty`),
+    /// the life band's u_cal; absent when not computed.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub stress_scale_uncertainty: BTreeMap<String, f64>,
 }
 
 impl CalibrationReport {
@@ -117,6 +124,7 @@ impl CalibrationReport {
                     initial_kg: l.initial_kg,
                 })
                 .collect(),
+            stress_scale_uncertainty: BTreeMap::new(),
         }
     }
 }

@@ -433,6 +433,22 @@ async fn the_twin_recalibrates_itself_and_follows_an_aerated_machine() {
             .iter()
             .all(|r| r.status == RunStatus::Done)
     );
+    // the estimates' uncertainty reaches the life band of every hot spot
+    let u = &asked["report"]["stress_scale_uncertainty"];
+    let stored = store.calibration_uncertainties(&asset).await.unwrap();
+    assert_eq!(stored.len(), series_2.len(), "{u}");
+    for (hot_spot, sd) in &stored {
+        println!("{hot_spot}: stress scale +- {:.4} %", 1e2 * sd);
+        assert_eq!(u[hot_spot].as_f64(), Some(*sd));
+        assert!(*sd > 0.0 && *sd < 0.01, "{hot_spot}: {sd}");
+    }
+    let (_, life) = call(&app, "GET", &format!("{base}/life"), &key, None).await;
+    for h in life["hot_spots"].as_array().unwrap() {
+        let id = h["hot_spot"].as_str().unwrap();
+        let sd = stored.iter().find(|(s, _)| s == id).unwrap().1;
+        assert_eq!(h["band"]["calibration_stress_uncertainty"].as_f64(), Some(sd), "{h}");
+    }
+
     let (_, doc) = call(&app, "GET", "/api/v1/openapi.json", &key, None).await;
     for (path, method) in [
         ("/api/v1/assets/{id}/calibrations", "post"),

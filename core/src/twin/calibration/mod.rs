@@ -20,6 +20,7 @@
 
 mod evaluation;
 mod least_squares;
+mod stress_uncertainty;
 
 use std::time::{Duration, Instant};
 
@@ -34,6 +35,7 @@ use super::error::RunError;
 pub use evaluation::MIN_SIGMA_SHARE;
 use evaluation::{Duty, Problem};
 use least_squares::{Bounds, Failure, Settings, minimize};
+pub use stress_uncertainty::{propagate, stress_scale_uncertainty};
 
 /// Share of the cost below which a predicted improvement is not pursued:
 /// at the solver's default tolerance (rtol 1e-3) the cost of the cmm-lift's
