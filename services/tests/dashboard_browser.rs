@@ -566,30 +566,61 @@ impl DemoServer {
         serde_json::from_str(&response.into_body().read_to_string().expect("body")).expect("JSON")
     }
 
-    /// Waits until every run of every asset is done.
+    /// GET of the JSON API with the demo key: its status and body.
+    fn api_status(&self, path: &str) -> (u16, Value) {
+        let url = format!("{}/api/v1{path}", self.base);
+        let agent = ureq::Agent::new_with_config(
+            ureq::config::Config::builder()
+                .max_idle_connections(0)
+                .http_status_as_error(false)
+                .build(),
+        );
+        let response = agent
+            .get(&url)
+            .header("Authorization", &format!("Bearer {}", self.key))
+            .call()
+            .unwrap_or_else(|e| panic!("GET {path}: {e}"));
+        let status = response.status().as_u16();
+        let text = response.into_body().read_to_string().expect("body");
+        (status, serde_json::from_str(&text).unwrap_or(Value::Null))
+    }
+
+    /// Waits until every asset with automatic recalibration has a finished
+    /// calibration, no calibration is queued or running, and every run of
+    /// every asset is done (the runs a calibration queued again included);
+    /// returns the runs, asset by asset.
     fn wait_for_runs(&self, assets: &[Value]) -> Vec<Value> {
         let start = Instant::now();
-        let mut done = Vec::new();
-        for asset in assets {
-            let id = asset["id"].as_str().expect("asset id");
-            for run in self.api(&format!("/assets/{id}/runs")).as_array().expect("runs") {
-                let run_id = run["id"].as_str().expect("run id");
-                loop {
-                    let view = self.api(&format!("/runs/{run_id}"));
-                    match view["status"].as_str() {
-                        Some("done") => {
-                            done.push(view);
-                            break;
-                        }
-                        Some("failed") => panic!("demo run failed: {view}"),
-                        _ => {}
+        loop {
+            let mut settled = true;
+            let mut done = Vec::new();
+            for asset in assets {
+                let id = asset["id"].as_str().expect("asset id");
+                let calibrations = self.api(&format!("/assets/{id}/calibrations"));
+                let calibrations = calibrations.as_array().expect("calibrations");
+                if let Some(c) = calibrations.iter().find(|c| c["status"] == "failed") {
+                    panic!("demo calibration failed: {c}");
+                }
+                let (policy, _) = self.api_status(&format!("/assets/{id}/recalibration"));
+                settled &=
+                    calibrations.iter().all(|c| c["status"] == "done") && (policy != 200 || !calibrations.is_empty());
+                for run in self.api(&format!("/assets/{id}/runs")).as_array().expect("runs") {
+                    match run["status"].as_str() {
+                        Some("done") => done.push(run.clone()),
+                        Some("failed") => panic!("demo run failed: {run}"),
+                        _ => settled = false,
                     }
-                    assert!(start.elapsed() < Duration::from_secs(180), "demo runs unfinished");
-                    std::thread::sleep(Duration::from_millis(200));
                 }
             }
+            if settled {
+                return done;
+            }
+            assert!(
+                start.elapsed() < Duration::from_secs(300),
+                "demo runs or calibrations unfinished"
+            );
+            std::thread::sleep(Duration::from_millis(200));
         }
-        done
     }
 }
 
@@ -693,6 +724,44 @@ fn real_demo_service_dashboard_shows_the_api_figures() {
     }
     assert!(!fleet.contains("NaN"));
 
+    // the aerated cmm-lift calibrated itself once, and its runs use the calibrated version
+    let aerated = assets
+        .iter()
+        .find(|a| a["serial"] == "DEMO-AIR")
+        .expect("the self-calibrating demo asset");
+    let aerated_id = aerated["id"].as_str().expect("asset id");
+    let calibrations = server.api(&format!("/assets/{aerated_id}/calibrations"));
+    assert_eq!(calibrations.as_array().map(Vec::len), Some(1), "{calibrations}");
+    assert_eq!(
+        (
+            calibrations[0]["trigger"].as_str(),
+            calibrations[0]["result_version"].as_i64()
+        ),
+        (Some("fit_degraded"), Some(2)),
+        "{calibrations}"
+    );
+    for run in runs.iter().filter(|r| r["asset_id"] == aerated_id) {
+        assert_eq!(run["machine_version"], 2, "{run}");
+    }
+    let twin_page = dump_dom(&profile, &format!("{}/assets/{aerated_id}", server.base));
+    for text in [
+        "machine version 2 of 2, calibrated against this machine",
+        "the fit degraded",
+        "fluid.bulk_modulus_mpa = ",
+        "sensors.p-lift-a.offset = ",
+        "trend over time is drawn from its second calibration",
+        "Model vs measured, per run",
+    ] {
+        assert!(twin_page.contains(text), "the aerated asset's page lacks {text}");
+    }
+    screenshot(
+        &profile,
+        &format!("{}/assets/{aerated_id}", server.base),
+        &out_dir.join("real-twin-desktop-full.png"),
+        1280,
+        4000,
+    );
+
     let run = &runs[0];
     let (asset_id, run_id) = (
         run["asset_id"].as_str().expect("asset"),
@@ -707,10 +776,11 @@ fn real_demo_service_dashboard_shows_the_api_figures() {
     }
     let sensors = summary["sensors"].as_array().expect("sensors");
     let payload_chart = usize::from(!summary["payloads"].as_array().expect("payloads").is_empty());
+    let fit_chart = usize::from(!sensors.is_empty());
     assert_eq!(
         asset.matches("<svg").count(),
-        3 + payload_chart + sensors.len(),
-        "damage, payload per lift (for a machine with payloads), stress, rainflow and one comparison per sensor"
+        3 + payload_chart + fit_chart + sensors.len(),
+        "damage, payload per lift (for a machine with payloads), the model-vs-measured ratio per run, stress, rainflow and one comparison per sensor"
     );
     assert!(asset.contains(r#"class="bar""#) && !asset.contains("NaN"));
     assert!(series_paths(&asset).len() >= summary["hot_spots"].as_array().expect("spots").len() + 2 * sensors.len());

@@ -18,6 +18,7 @@ use serde_json::json;
 use super::Format;
 use super::machine_arg::load_machine;
 use crate::telemetry::{DutyCycleFile, read_table};
+use crate::twin::CalibrationReport;
 
 /// Arguments of `hydrotwin calibrate`.
 #[derive(Debug, Args)]
@@ -69,44 +70,17 @@ pub fn run(args: &CalibrateArgs) -> anyhow::Result<String> {
         return Err(anyhow!("{}: cannot write: {e}", args.out));
     }
     Ok(match args.format {
-        Format::Json => serde_json::to_string_pretty(&report_json(&result, &args.out))?,
+        Format::Json => serde_json::to_string_pretty(&report_json(&result, &args.out)?)?,
         Format::Table => table(&result, &args.out),
     })
 }
 
-fn report_json(c: &Calibration, out: &str) -> serde_json::Value {
-    json!({
-        "machine_file": out,
-        "iterations": c.iterations,
-        "runs": c.runs,
-        "cost_before": c.cost_before,
-        "cost_after": c.cost_after,
-        "parameters": c.parameters.iter().map(|p| json!({
-            "path": p.path,
-            "initial": p.initial,
-            "estimate": p.estimate,
-            "standard_error": p.standard_error,
-            "at_bound": p.at_bound,
-        })).collect::<Vec<_>>(),
-        "correlations": c.correlations,
-        "warnings": c.warnings,
-        "channels": c.channels.iter().map(|f| json!({
-            "channel": f.channel,
-            "noise_sd": f.noise_sd,
-            "rms_before": f.rms_before,
-            "rms_after": f.rms_after,
-            "samples": f.samples,
-        })).collect::<Vec<_>>(),
-        "lifts": c.lifts.iter().map(|l| json!({
-            "duty_cycle": l.duty,
-            "payload": l.payload,
-            "pick_up_s": l.pick_up_s.is_finite().then_some(l.pick_up_s),
-            "set_down_s": l.set_down_s.is_finite().then_some(l.set_down_s),
-            "mass_kg": l.mass_kg,
-            "standard_error_kg": l.standard_error_kg,
-            "initial_kg": l.initial_kg,
-        })).collect::<Vec<_>>(),
-    })
+/// The report as the service gives it (`crate::twin::CalibrationReport`)
+/// with the file written.
+fn report_json(c: &Calibration, out: &str) -> anyhow::Result<serde_json::Value> {
+    let mut report = serde_json::to_value(CalibrationReport::of(c))?;
+    report["machine_file"] = json!(out);
+    Ok(report)
 }
 
 fn table(c: &Calibration, out: &str) -> String {

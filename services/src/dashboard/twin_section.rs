@@ -50,9 +50,13 @@ pub fn twin_section(twin: &TwinView) -> String {
     } else {
         s.push_str(&calibration_table(&twin.calibrations));
     }
+    let paths = parameter_paths(&twin.calibrations);
+    if !paths.is_empty() && paths.iter().all(|p| estimates_of(&twin.calibrations, p) < 2) {
+        s.push_str(r#"<p class="note">Each parameter's trend over time is drawn from its second calibration on.</p>"#);
+    }
     s.push_str(r#"<div class="charts">"#);
-    for path in parameter_paths(&twin.calibrations) {
-        s.push_str(&parameter_chart(&twin.calibrations, &path));
+    for path in paths.iter().filter(|p| estimates_of(&twin.calibrations, p) >= 2) {
+        s.push_str(&parameter_chart(&twin.calibrations, path));
     }
     if !twin.sensor_fits.is_empty() {
         s.push_str(&sensor_fit_chart(twin));
@@ -149,6 +153,14 @@ fn parameter_paths(calibrations: &[CalibrationEntry]) -> Vec<String> {
     paths
 }
 
+/// How many calibrations estimated `path`.
+fn estimates_of(calibrations: &[CalibrationEntry], path: &str) -> usize {
+    calibrations
+        .iter()
+        .filter(|c| c.parameters.iter().any(|p| p.path == path))
+        .count()
+}
+
 /// The unit of a path's last field from its suffix (`bulk_modulus_mpa`: MPa).
 fn unit_of(path: &str) -> String {
     let field = path.rsplit('.').next().unwrap_or(path);
@@ -196,10 +208,19 @@ fn parameter_chart(calibrations: &[CalibrationEntry], path: &str) -> String {
 }
 
 fn sensor_fit_chart(twin: &TwinView) -> String {
+    // runs by number in time order: duty cycles minutes or months apart read alike
+    let mut starts: Vec<f64> = twin
+        .sensor_fits
+        .iter()
+        .flat_map(|h| h.points.iter().map(|p| p.0))
+        .collect();
+    starts.sort_by(f64::total_cmp);
+    starts.dedup();
+    let number = |t: f64| (starts.partition_point(|&s| s < t) + 1) as f64;
     let xs: Vec<Vec<f64>> = twin
         .sensor_fits
         .iter()
-        .map(|h| h.points.iter().map(|p| p.0).collect())
+        .map(|h| h.points.iter().map(|p| number(p.0)).collect())
         .collect();
     let ys: Vec<Vec<f64>> = twin
         .sensor_fits
@@ -215,9 +236,9 @@ fn sensor_fit_chart(twin: &TwinView) -> String {
     LineChart {
         title: "Model vs measured, per run",
         x_axis: Axis {
-            label: "duty cycle",
-            unit: "date",
-            ticks: TickFormat::Date,
+            label: "run, in time order",
+            unit: "no.",
+            ticks: TickFormat::Number,
         },
         y_axis: Axis {
             label: "RMS error / noise",

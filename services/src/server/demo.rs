@@ -3,7 +3,8 @@
 //! field telemetry of a truth variant: payloads picked up and set down,
 //! sensor noise) queued for each asset whose machine knows its channels, so
 //! the first start shows payloads per lift, fits that are not zero and
-//! remaining lives an engineer recognises.
+//! remaining lives an engineer recognises; and a cmm-lift that calibrates
+//! itself (`demo_twin`).
 
 use hydrotwin_core::machine::builtin;
 
@@ -80,6 +81,7 @@ pub async fn seed_demo(state: &AppState) -> Result<String, StoreError> {
                 .await?;
         }
     }
+    super::demo_twin::seed_aerated_twin(state, &tenant).await?;
     state.jobs.wake();
     Ok(key)
 }

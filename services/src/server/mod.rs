@@ -5,6 +5,7 @@
 
 pub mod auth;
 pub mod demo;
+mod demo_twin;
 pub mod error;
 mod json_errors;
 pub mod metrics;

@@ -129,25 +129,22 @@ pub async fn machine_versions_in(conn: &mut AnyConnection, asset: &str) -> Resul
 }
 
 /// Adds a version after the asset's latest inside `conn`'s transaction;
-/// returns its number. Two writers racing for one number: the primary key
-/// refuses the second, whose transaction fails as a whole.
+/// returns its number. One statement that writes before it reads, so on
+/// SQLite it takes the write lock at once (a read first would fail the
+/// transaction if another writer committed in between); two writers racing
+/// for one number on PostgreSQL: the primary key refuses the second, whose
+/// transaction fails as a whole.
 pub async fn add_machine_version_in(
     conn: &mut AnyConnection,
     asset: &str,
     new: &NewMachineVersion<'_>,
 ) -> Result<i64, StoreError> {
-    let latest: Option<i64> = sqlx::query("SELECT MAX(version) FROM asset_machine_versions WHERE asset_id = $1")
-        .bind(asset)
-        .fetch_one(&mut *conn)
-        .await?
-        .get(0);
-    let number = latest.unwrap_or(0) + 1;
-    sqlx::query(
+    let row = sqlx::query(
         "INSERT INTO asset_machine_versions (asset_id, version, origin, machine, calibration_id, valid_from_s, \
-         format, text, text_sha256, created_ms) VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10)",
+         format, text, text_sha256, created_ms) SELECT $1, COALESCE(MAX(version), 0) + 1, $2, $3, $4, $5, $6, $7, \
+         $8, $9 FROM asset_machine_versions WHERE asset_id = $1 RETURNING version",
     )
     .bind(asset)
-    .bind(number)
     .bind(new.origin.name())
     .bind(new.machine)
     .bind(new.calibration_id)
@@ -156,9 +153,36 @@ pub async fn add_machine_version_in(
     .bind(new.text)
     .bind(sha256_hex(new.text))
     .bind(now_ms())
-    .execute(&mut *conn)
+    .fetch_one(&mut *conn)
     .await?;
-    Ok(number)
+    Ok(row.get(0))
+}
+
+/// Adds a file version after the asset's latest inside `conn`'s transaction
+/// unless its latest file version is already `new` (the same machine and
+/// text); returns its number, `None` when nothing was added. The check and
+/// the insert are one statement, so two callers at once add it once.
+pub async fn add_file_version_if_changed_in(
+    conn: &mut AnyConnection,
+    asset: &str,
+    new: &NewMachineVersion<'_>,
+) -> Result<Option<i64>, StoreError> {
+    let row = sqlx::query(
+        "INSERT INTO asset_machine_versions (asset_id, version, origin, machine, calibration_id, valid_from_s, \
+         format, text, text_sha256, created_ms) SELECT $1, COALESCE(MAX(version), 0) + 1, 'file', $2, NULL, NULL, \
+         $3, $4, $5, $6 FROM asset_machine_versions WHERE asset_id = $1 HAVING NOT EXISTS (SELECT 1 FROM \
+         asset_machine_versions v WHERE v.asset_id = $1 AND v.machine = $2 AND v.text_sha256 = $5 AND v.version = \
+         (SELECT MAX(version) FROM asset_machine_versions WHERE asset_id = $1 AND origin = 'file')) RETURNING version",
+    )
+    .bind(asset)
+    .bind(new.machine)
+    .bind(new.format)
+    .bind(new.text)
+    .bind(sha256_hex(new.text))
+    .bind(now_ms())
+    .fetch_optional(&mut *conn)
+    .await?;
+    Ok(row.map(|r| r.get(0)))
 }
 
 /// The version a duty cycle starting at `start_s` (epoch s) is simulated

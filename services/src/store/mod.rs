@@ -44,7 +44,8 @@ pub use idempotency::{Idempotency, KeyReuse};
 pub use ids::{new_id, new_key, now_ms, sha256_hex, sha256_hex_of};
 pub use leases::{JobTable, Lease, finish_run_in, renew_in, renew_lease_in};
 pub use machine_versions::{
-    MachineVersion, NewMachineVersion, VersionOrigin, add_machine_version_in, machine_versions_in, version_for,
+    MachineVersion, NewMachineVersion, VersionOrigin, add_file_version_if_changed_in, add_machine_version_in,
+    machine_versions_in, version_for,
 };
 pub use machines::StoredMachine;
 pub use recordings::{RECORDING_CHUNK_BYTES, put_recording_in};

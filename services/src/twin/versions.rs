@@ -7,8 +7,8 @@ use thiserror::Error;
 
 use crate::machine_source::{format_name, resolve_machine};
 use crate::store::{
-    Asset, MachineVersion, NewMachineVersion, Store, StoreError, VersionOrigin, add_machine_version_in,
-    requeue_runs_from_in, sha256_hex,
+    Asset, MachineVersion, NewMachineVersion, Store, StoreError, VersionOrigin, add_file_version_if_changed_in,
+    requeue_runs_from_in,
 };
 
 /// Why an asset's twin cannot be read or changed.
@@ -51,17 +51,8 @@ pub async fn follow_machine_file(store: &Store, tenant: &str, asset: &Asset) -> 
     let file = resolve_machine(store, tenant, machine)
         .await?
         .ok_or_else(|| TwinError::UnknownMachine(machine.clone()))?;
-    let versions = store.machine_versions(&asset.id).await?;
-    let current = versions
-        .iter()
-        .rev()
-        .find(|v| v.origin == VersionOrigin::File)
-        .is_some_and(|v| v.machine == *machine && v.text_sha256 == sha256_hex(&file.text));
-    if current {
-        return Ok(None);
-    }
     let mut tx = store.pool().begin().await.map_err(StoreError::from)?;
-    let number = add_machine_version_in(
+    let added = add_file_version_if_changed_in(
         &mut tx,
         &asset.id,
         &NewMachineVersion {
@@ -74,6 +65,10 @@ pub async fn follow_machine_file(store: &Store, tenant: &str, asset: &Asset) -> 
         },
     )
     .await?;
+    let Some(number) = added else {
+        tx.rollback().await.map_err(StoreError::from)?;
+        return Ok(None);
+    };
     if number > 1 {
         requeue_runs_from_in(&mut tx, &asset.id, None).await?;
     }
