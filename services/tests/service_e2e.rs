@@ -983,7 +983,7 @@ const DEMO_MACHINES: &[&str] = &["cmm-lift", "hooklift", "hooklift-reduced", "fo
 
 /// `serve --demo` prints its address, a demo key and the dashboard link
 /// with the key; with that key the API
-/// lists one asset per built-in machine, each of the cmm-lift, hooklift,
+/// lists one asset per built-in machine and the self-calibrating cmm-lift, each of the cmm-lift, hooklift,
 /// hooklift-reduced and forwarder-loader assets has its recorded duty cycle,
 /// every demo run finishes, and a
 /// finished run's asset has life figures; the dashboard at `/` opens with the
@@ -1006,12 +1006,15 @@ fn serve_demo_prints_its_key_and_finishes_the_demo_runs() {
     let (status, assets) = get(&server, "/api/v1/assets", &key);
     assert_eq!(status, 200, "{assets}");
     let assets = assets.as_array().unwrap().clone();
-    assert_eq!(assets.len(), builtin::BUILTINS.len());
+    // one per built-in, and the cmm-lift that calibrates itself with its two duty cycles
+    assert_eq!(assets.len(), builtin::BUILTINS.len() + 1);
     let mut done = 0;
     for asset in &assets {
         let id = asset["id"].as_str().unwrap();
         let (_, runs) = get(&server, &format!("/api/v1/assets/{id}/runs"), &key);
-        if DEMO_MACHINES.contains(&asset["machine"].as_str().unwrap()) {
+        if asset["serial"] == "DEMO-AIR" {
+            assert_eq!(runs.as_array().unwrap().len(), 2, "{asset}: two recorded duty cycles");
+        } else if DEMO_MACHINES.contains(&asset["machine"].as_str().unwrap()) {
             assert_eq!(runs.as_array().unwrap().len(), 1, "{asset}: one recorded duty cycle");
         }
         for run in runs.as_array().unwrap() {

@@ -168,9 +168,8 @@ pub async fn add_file_version_if_changed_in(
     new: &NewMachineVersion<'_>,
 ) -> Result<Option<i64>, StoreError> {
     let row = sqlx::query(
-        "INSERT INTO asset_machine_versions (asset_id, version, origin, machine, calibration_id, valid_from_s, \
-         format, text, text_sha256, created_ms) SELECT $1, COALESCE(MAX(version), 0) + 1, 'file', $2, NULL, NULL, \
-         $3, $4, $5, $6 FROM asset_machine_versions WHERE asset_id = $1 HAVING NOT EXISTS (SELECT 1 FROM \
+        "INSERT INTO asset_machine_versions (asset_id, version, origin, machine, format, text, text_sha256, \
+         created_ms) SELECT $1, COALESCE(MAX(version), 0) + 1, 'file', $2, $3, $4, $5, $6 FROM asset_machine_versions WHERE asset_id = $1 HAVING NOT EXISTS (SELECT 1 FROM \
          asset_machine_versions v WHERE v.asset_id = $1 AND v.machine = $2 AND v.text_sha256 = $5 AND v.version = \
          (SELECT MAX(version) FROM asset_machine_versions WHERE asset_id = $1 AND origin = 'file')) RETURNING version",
     )

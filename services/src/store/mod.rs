@@ -161,3 +161,5 @@ mod tests;
 mod tests_life;
 #[cfg(test)]
 mod tests_run_artifacts;
+#[cfg(test)]
+mod tests_twin;
