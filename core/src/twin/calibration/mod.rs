@@ -609,3 +609,59 @@ pub fn sensitivity_run(
     };
     super::run::run_prepared(&machine, data, reports, &options, &mut |_| {}, started).map_err(run_error)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::machine::builtin;
+    use crate::twin::FieldRecipe;
+
+    /// The share done grows with every step, stays below 1 however many
+    /// evaluations it takes, and reads a typical calibration's half at half
+    /// its evaluations.
+    #[test]
+    fn progress_only_grows_and_never_reads_done() {
+        let at = |evaluations, duty, run_fraction| CalibrationProgress {
+            evaluations,
+            duty,
+            duties: 2,
+            run_fraction,
+        };
+        let mut last = -1.0;
+        for e in 0..40 {
+            for d in 0..2 {
+                for f in [0.0, 0.5, 1.0] {
+                    let p = at(e, d, f).fraction();
+                    assert!(p >= last && p < 1.0, "{e} {d} {f}: {p} after {last}");
+                    last = p;
+                }
+            }
+        }
+        assert!((at(3, 0, 0.0).fraction() - 0.5).abs() < 1e-12);
+    }
+
+    /// A raised cancel flag stops the calibration in its first run.
+    #[test]
+    fn a_raised_cancel_flag_stops_the_calibration() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/field/cmm-lift-aerated-1.toml");
+        let recipe = FieldRecipe::parse(&std::fs::read_to_string(path).unwrap()).unwrap();
+        let nominal = builtin::find("cmm-lift").unwrap().build().unwrap().description;
+        let field = recipe.make(&nominal).unwrap();
+        let cancel = CancelFlag::new();
+        cancel.cancel();
+        let options = CalibrationOptions {
+            parameters: vec!["fluid.bulk_modulus_mpa".into()],
+            cancel: Some(cancel),
+            ..CalibrationOptions::default()
+        };
+        let mut seen = 0;
+        let result = calibrate_observed(
+            &nominal,
+            &[("aerated-1".into(), field.telemetry)],
+            &options,
+            &mut |_| seen += 1,
+        );
+        assert!(matches!(result, Err(CalibrationError::Cancelled)), "{result:?}");
+        assert!(seen <= 1, "stopped within one output row, told {seen} times");
+    }
+}
