@@ -280,17 +280,20 @@ fn extension_2_follows_extension_1() {
 /// `K_end (d - delta / 2)` (end_stop.rs), `d = delta / 2 + F / K_end`
 /// within 5 % (the gravity of the sliding mass, ~3 % of F, is left out), and
 /// the stroke never passes the end by more than that (no overshoot through
-/// the cushion: the damper takes the impact).
+/// the cushion: the damper takes the impact). At rest means the stroke
+/// stays within 0.1 mm over the window: the boom still swings on the lift
+/// and tilt oil columns after the impact (their LuGre seals damp it over
+/// about a second) and shakes the piston in the cushion by some 0.05 mm.
 #[test]
 fn end_stop_stops_the_extension_within_the_cushion() {
     let (aa, ab) = (area(0.09), area(0.09) - area(0.05));
     let (k_end, delta, stroke) = (5e7, 5e-3, 0.6);
     let w = rows(12.9, 13.4);
     let x = series("extension_stroke_mm");
-    let v = series("extension_velocity_mm_s");
-    for &i in &w {
-        assert!(v[i].abs() < 1.0, "t = {}: still moving at {} mm/s", time()[i], v[i]);
-    }
+    let (lo, hi) = w
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(lo, hi), &i| (lo.min(x[i]), hi.max(x[i])));
+    assert!(hi - lo < 0.1, "stroke moves over {} mm at the end stop", hi - lo);
     let d = mean("extension_stroke_mm", &w) * 1e-3 - stroke;
     let f = aa * mean("p_ext-a_bar", &w) * 1e5 - ab * mean("p_ext-b_bar", &w) * 1e5;
     let d_closed = delta / 2.0 + f / k_end;

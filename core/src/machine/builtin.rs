@@ -55,7 +55,7 @@ pub const BUILTINS: &[Builtin] = &[
     },
     Builtin {
         name: "forwarder-loader",
-        summary: "seed 003 forwarder loader: slew, lift, tilt through a four-bar linkage, two telescopic extensions, four proportional valves with spool dynamics, hoses, tanh and LuGre (slew) friction and end stops",
+        summary: "seed 003 forwarder loader: slew, lift, tilt through a four-bar linkage, two telescopic extensions, four proportional valves with spool dynamics, hoses, tanh (extension) and LuGre (slew, lift, tilt) friction and end stops",
         text: include_str!("../../machines/forwarder-loader.toml"),
     },
 ];
