@@ -16,6 +16,7 @@ mod linear;
 mod linearize;
 pub mod modes;
 mod newton;
+mod quasi_static;
 #[cfg(test)]
 mod reference_tests;
 mod report;
@@ -33,6 +34,7 @@ pub use integrator::{FirstOrderParams, FirstOrderScheme, SecondOrderParams, Seco
 pub use linear::{LuFailure, SparseLu};
 pub use linearize::{Linearization, linearize};
 pub use newton::NewtonOptions;
+pub use quasi_static::solve_at_rates;
 pub use report::SolveReport;
 pub use rotation::rescale_rotation_vector;
 pub use sensitivity::Sensitivities;
