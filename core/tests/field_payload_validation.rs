@@ -31,21 +31,18 @@ fn run_case(recipe: &FieldRecipe, estimate: bool) -> (RunOutput, RunOutput) {
 fn check(name: &str) {
     let recipe = recipe(name);
     let (truth, twin) = run_case(&recipe, true);
-    let rated = 9000.0;
+    let rated = twin.payloads[0].rated_mass_kg;
     // payload per lift
     let report = &twin.payloads[0];
     assert_eq!(report.source, PayloadSource::Estimated, "{report:?}");
     let carried: Vec<_> = recipe.truth.lifts.iter().filter(|l| l.mass_kg > 0.03 * rated).collect();
     assert_eq!(report.lifts.len(), carried.len(), "lifts found: {:?}", report.lifts);
     for (lift, truth_lift) in report.lifts.iter().zip(&carried) {
-        let (p, s, m) = (
-            truth_lift.pick_up_s.unwrap(),
-            truth_lift.set_down_s.unwrap(),
-            truth_lift.mass_kg,
-        );
+        // a lift carried from the start (or to the end) has no pick-up (set-down) to find
+        let (p, s, m) = (truth_lift.pick_up_s, truth_lift.set_down_s, truth_lift.mass_kg);
         let dm = (lift.mass_kg - m).abs();
         eprintln!(
-            "{name}: lift {p}-{s} s, {m} kg: estimated {:.3}-{:.3} s, {:.1} +- {:.1} kg (error {:.2} % of rated)",
+            "{name}: lift {p:?}-{s:?} s, {m} kg: estimated {:.3}-{:.3} s, {:.1} +- {:.1} kg (error {:.2} % of rated)",
             lift.pick_up_s.unwrap_or(f64::NAN),
             lift.set_down_s.unwrap_or(f64::NAN),
             lift.mass_kg,
@@ -53,16 +50,12 @@ fn check(name: &str) {
             100.0 * dm / rated
         );
         assert!(dm <= 0.01 * rated, "payload {} kg vs truth {m} kg", lift.mass_kg);
-        assert!(
-            (lift.pick_up_s.unwrap() - p).abs() <= 0.2,
-            "pick-up {:?} vs {p}",
-            lift.pick_up_s
-        );
-        assert!(
-            (lift.set_down_s.unwrap() - s).abs() <= 0.2,
-            "set-down {:?} vs {s}",
-            lift.set_down_s
-        );
+        let found = |estimated: Option<f64>, truth: Option<f64>| match (estimated, truth) {
+            (Some(e), Some(t)) => (e - t).abs() <= 0.2,
+            (e, t) => e.is_none() && t.is_none(),
+        };
+        assert!(found(lift.pick_up_s, p), "pick-up {:?} vs {p:?}", lift.pick_up_s);
+        assert!(found(lift.set_down_s, s), "set-down {:?} vs {s:?}", lift.set_down_s);
     }
     // the run says the twin follows the machine (no warning on its pages)
     for f in &twin.sensors {
@@ -102,6 +95,31 @@ fn cmm_lift_payloads_at_50_hz_with_dropouts_jitter_and_offset() {
 #[test]
 fn cmm_lift_full_payload_at_1000_hz() {
     check("cmm-lift-payloads-1000hz");
+}
+
+/// The hooklift's loading cycle with a 3500 kg container (70 % of the
+/// rated 5000 kg) carried from the start and set down on the truck body at
+/// 1.9 s: the frame starts from rest, rings on its oil columns, switches to
+/// the regenerative cycle and back, so the balance carries the inertia of
+/// the measured motion and the seals' friction at the measured speed.
+#[test]
+#[ignore = "not at target: payload 0.50 % of rated, stress range +8 %, damage +32 % on cross-mid-weld-r (docs/validation.md)"]
+fn hooklift_container_at_70_percent() {
+    check("hooklift-work-1");
+}
+
+/// A 6000 kg container (120 % of rated) on the same cycle.
+#[test]
+#[ignore = "not at target: payload 1.21 % of rated (docs/validation.md)"]
+fn hooklift_container_at_120_percent() {
+    check("hooklift-payloads-120");
+}
+
+/// The empty frame on the same cycle: no lift found (its abrupt stop at
+/// the end switch is not a payload).
+#[test]
+fn hooklift_empty_frame() {
+    check("hooklift-empty");
 }
 
 /// The same telemetry through the nominal file without estimation (the

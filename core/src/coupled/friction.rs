@@ -80,6 +80,16 @@ impl Friction {
         }
     }
 
+    /// `f_m` in steady sliding at velocity `v` (LuGre: the bristles at
+    /// their steady deflection), N.
+    pub fn steady_force(&self, v: f64) -> f64 {
+        match self {
+            Friction::None => 0.0,
+            Friction::LuGre(f) => f.steady_force(v),
+            Friction::Tanh(f) => f.force(v).force,
+        }
+    }
+
     /// `f_m(v, z)` and, for LuGre, the bristle rate. `z` is ignored by the
     /// models without a bristle.
     pub fn evaluate(&self, v: f64, z: f64) -> (SealFriction, Option<BristleRate>) {

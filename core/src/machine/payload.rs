@@ -70,6 +70,12 @@ pub struct PayloadSpec {
     /// channel for this payload, estimate the lifts from them (default).
     #[serde(default = "yes")]
     pub estimate: bool,
+    /// Estimate with the balance of the measured motion (the inertia of the
+    /// motion the strokes impose, the seals' friction at the measured
+    /// speed, samples weighed by their scatter) instead of the static one:
+    /// for machines that accelerate much while carrying (default: false).
+    #[serde(default)]
+    pub dynamic: bool,
 }
 
 fn default_transfer() -> f64 {

@@ -56,7 +56,7 @@ impl CylinderSpec {
 
 impl FrictionSpec {
     /// The friction model in SI.
-    fn to_friction(&self) -> Friction {
+    pub(crate) fn to_friction(&self) -> Friction {
         let per_bar = |k: f64| k / 1e5;
         match *self {
             FrictionSpec::None => Friction::None,

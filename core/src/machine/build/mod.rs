@@ -164,6 +164,8 @@ pub struct MachinePayload {
     pub load_cell_channel: Option<String>,
     /// Estimate its lifts from chamber pressures when no load cell is recorded.
     pub estimate: bool,
+    /// Estimate with the balance of the measured motion (see [`super::payload::PayloadSpec::dynamic`]).
+    pub dynamic: bool,
 }
 
 /// A cylinder of a built machine: what the builder resolved from its spec.

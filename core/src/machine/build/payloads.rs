@@ -40,6 +40,7 @@ impl BuildSpec for PayloadSpec {
                 mass_signal: signal,
                 load_cell_channel,
                 estimate: self.estimate,
+                dynamic: self.dynamic,
             });
         }
     }

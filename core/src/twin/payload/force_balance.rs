@@ -3,31 +3,42 @@
 //! machine without payload, `F0`, and per kg of payload, `G`, against the
 //! force its measured chamber pressures give, `F = A_A p_A - A_B p_B`.
 //!
-//! The machine's structure is solved statically with every cylinder as a
+//! The machine's structure is solved with every cylinder as a
 //! length-controlled rod (seed 000 ch. 2.3.3) whose length follows the
 //! measured stroke ([`CylinderModel::StrokeDrivenRods`]), 100 times stiffer
 //! than the cylinder's hydraulic stiffness so that the solved configuration
-//! is the measured one to within `F / (100 k_h)` (tens of micrometres). The rod's compression is the hydraulic force the
-//! structure needs. Two sweeps along the samples, with the payload's mass
-//! at zero and at its rated value, give `F0` and `G = (F_rated - F0) / m_r`:
-//! `F` is affine in the payload's mass for a given configuration to within
-//! the structure's geometric nonlinearity (its deflection over the
-//! levers, about 1e-3 of `G`). The hydraulics, friction and inertia are
-//! left out: friction and the dynamic forces of starting and stopping are
-//! what the least squares over a lift averages (see `segments`).
+//! is the measured one to within `F / (100 k_h)` (tens of micrometres). The
+//! rod's compression is the hydraulic force the structure needs. First the
+//! statics without payload at the knots gives the configurations the
+//! strokes impose; with [`MachinePayload::dynamic`] their three-point differences in time give the motion's
+//! velocities and accelerations (`motion`); then the balance of that motion
+//! ([`solve_at_rates`]: inertia as d'Alembert loads), with the payload's
+//! mass at zero and at its rated value, gives `F0` and
+//! `G = (F_rated - F0) / m_r`, both with the inertia of structure and
+//! payload: `F` is affine in the payload's mass for a given motion to
+//! within the structure's geometric nonlinearity (its deflection over the
+//! levers, about 1e-3 of `G`); without it the rates are zero (the static
+//! balance). With it the measured force is also taken less the seal
+//! friction of the machine file at the measured stroke speed (steady
+//! sliding; none below [`STICK_SPEED_M_S`], where the seal may hold any
+//! force up to its static friction). What the knots (0.1 s) cannot follow,
+//! the structure ringing after an abrupt start or stop, is what the
+//! weighted least squares of `segments` discounts.
 //!
 //! Samples are block means of the duty cycle over [`BLOCK_S`] (noise falls
 //! with the square root of the samples in a block); a block where a
 //! needed channel has no valid sample is left out. The structure is solved
 //! every fifth block and the needed forces interpolated between.
 
+use crate::coupled::Friction;
 use crate::machine::{BuildOptions, CylinderModel, Machine, MachinePayload};
 use crate::model::{Interpolation, Signal, SignalId};
-use crate::solve::{NewtonOptions, State, StaticOptions, solve_static};
+use crate::solve::{NewtonOptions, State, StaticOptions, solve_at_rates, solve_static};
 use crate::units::Unit;
 
 use super::super::duty_cycle::DutyCycle;
 use super::PayloadError;
+use super::motion;
 use super::segments::ForceSample;
 
 /// Length of the blocks the samples are averaged over, s.
@@ -66,6 +77,8 @@ pub(super) struct CylinderChannels {
     pub reference_stroke: f64,
     /// Channels of the A and B chamber pressures and of the stroke.
     pub channels: [String; 3],
+    /// Its seal friction (the machine file's).
+    pub friction: Friction,
 }
 
 /// The channels that measure a cylinder's chamber pressures and stroke.
@@ -103,6 +116,7 @@ pub(super) fn cylinder_channels(machine: &Machine, duty: &DutyCycle) -> Result<V
             area_b: c.geometry.area_b(),
             reference_stroke: c.reference_stroke,
             channels: channels.try_into().unwrap_or_else(|_| unreachable!("three channels")),
+            friction: spec.friction.to_friction(),
         });
     }
     if out.is_empty() {
@@ -225,31 +239,60 @@ pub(super) fn force_samples(
             }
             v
         });
-    let mut sweep = |mass: f64| -> Result<Vec<Vec<f64>>, PayloadError> {
+    // the configurations at the measured strokes without payload (statics),
+    // their rates (the motion the strokes impose), and the balance of that
+    // motion without and with the rated payload (inertia as loads)
+    rods.model.signals.set(mass_signal, Signal::constant(0.0));
+    let start = State::at_rest(knots[0], rods.initial.u.clone());
+    let mut configurations = Vec::with_capacity(knots.len());
+    solve_static(&rods.model, &start, &knots, &options, |s| {
+        configurations.push(s.u.clone())
+    })
+    .map_err(|e| PayloadError::Statics(e.to_string()))?;
+    let moving = if payload.dynamic {
+        motion::states_with_rates(&rods.model, &knots, &configurations)
+    } else {
+        knots
+            .iter()
+            .zip(&configurations)
+            .map(|(&t, u)| State::at_rest(t, u.clone()))
+            .collect()
+    };
+    let mut balance = |mass: f64| -> Result<Vec<Vec<f64>>, PayloadError> {
         rods.model.signals.set(mass_signal, Signal::constant(mass));
-        let start = State::at_rest(knots[0], rods.initial.u.clone());
-        let mut forces = Vec::with_capacity(knots.len());
-        solve_static(&rods.model, &start, &knots, &options, |s| {
-            forces.push(
+        let mut levels = moving.clone();
+        solve_at_rates(&rods.model, &mut levels, &options.newton).map_err(|e| PayloadError::Statics(e.to_string()))?;
+        let forces: Vec<Vec<f64>> = levels
+            .iter()
+            .map(|s| {
                 elements
                     .iter()
                     .map(|&e| -rods.model.element_outputs(e, s.t, &s.u, &s.v, &s.a)[0])
-                    .collect(),
-            );
-        })
-        .map_err(|e| PayloadError::Statics(e.to_string()))?;
+                    .collect()
+            })
+            .collect();
         Ok(times.iter().map(|&t| at_time(&knots, &forces, t)).collect())
     };
-    let empty = sweep(0.0)?;
-    let rated = sweep(payload.rated_mass_kg)?;
+    let empty = balance(0.0)?;
+    let rated = balance(payload.rated_mass_kg)?;
+    let velocities: Vec<Vec<f64>> = (0..cylinders.len())
+        .map(|k| stroke_rates(&times, &values.iter().map(|row| row[k][2]).collect::<Vec<_>>()))
+        .collect();
     Ok(times
         .iter()
         .enumerate()
         .map(|(i, &t)| {
-            let measured = cylinders
-                .iter()
-                .enumerate()
-                .map(|(k, c)| c.area_a * values[i][k][0] - c.area_b * values[i][k][1]);
+            let measured = cylinders.iter().enumerate().map(|(k, c)| {
+                let [p_a, p_b, _] = values[i][k];
+                let v = velocities[k][i];
+                let sliding = smoothstep(v.abs() / STICK_SPEED_M_S);
+                let friction = if payload.dynamic {
+                    (1.0 + c.friction.pressure_coefficient() * (p_a + p_b)) * c.friction.steady_force(v)
+                } else {
+                    0.0
+                };
+                c.area_a * p_a - c.area_b * p_b - sliding * friction
+            });
             ForceSample {
                 t,
                 excess_n: measured.zip(&empty[i]).map(|(f, f0)| f - f0).collect(),
@@ -261,4 +304,32 @@ pub(super) fn force_samples(
             }
         })
         .collect())
+}
+
+/// Below this stroke speed the seal is taken as sticking, m/s: it then
+/// holds any force up to its static friction, which the balance cannot
+/// tell from the payload, and is left out (blended in by a smoothstep up to
+/// this speed).
+const STICK_SPEED_M_S: f64 = 0.005;
+
+fn smoothstep(x: f64) -> f64 {
+    let s = x.clamp(0.0, 1.0);
+    s * s * (3.0 - 2.0 * s)
+}
+
+/// Stroke rates at the blocks, m/s: central differences over
+/// [`KNOT_BLOCKS`] blocks each side (one-sided at the ends), so the
+/// strokes' noise over the 0.2 s between the two is a fraction of a mm/s.
+fn stroke_rates(times: &[f64], strokes: &[f64]) -> Vec<f64> {
+    let last = times.len().saturating_sub(1);
+    (0..times.len())
+        .map(|i| {
+            let (a, b) = (i.saturating_sub(KNOT_BLOCKS), (i + KNOT_BLOCKS).min(last));
+            if b > a {
+                (strokes[b] - strokes[a]) / (times[b] - times[a])
+            } else {
+                0.0
+            }
+        })
+        .collect()
 }

@@ -7,6 +7,7 @@
 //! the run, so the stresses are those of the payload the machine carried.
 
 mod force_balance;
+mod motion;
 mod segments;
 
 use thiserror::Error;
@@ -169,7 +170,7 @@ pub fn estimate_lifts(machine: &Machine, duty: &DutyCycle, index: usize) -> Resu
     let cylinders = force_balance::cylinder_channels(machine, duty)?;
     let samples = force_balance::force_samples(machine, duty, payload, &cylinders)?;
     Ok(Estimate {
-        lifts: detect_lifts(&samples, payload.rated_mass_kg, payload.transfer_s),
+        lifts: detect_lifts(&samples, payload.rated_mass_kg, payload.transfer_s, payload.dynamic),
         channels: cylinders.into_iter().flat_map(|c| c.channels).collect(),
     })
 }

@@ -16,10 +16,14 @@
 //!    median crosses half the segment's mass, less `T / 2`, is the start of
 //!    the transfer.
 //! 3. Mass: least squares over the fully carried samples,
-//!    `m = sum_ic G_ci (F_ci - F0_ci) / sum_ic G_ci^2`. Its standard error
-//!    comes from batch means ([`BATCHES`] consecutive batches), because the
-//!    residuals of neighbouring samples are correlated (the structure's own
-//!    oscillation, friction): `se = sd(batch means) / sqrt(batches)`.
+//!    `m = sum_ic w_i G_ci (F_ci - F0_ci) / sum_ic w_i G_ci^2`, first with
+//!    equal weights, then with weights `w_i` that fall where the samples
+//!    scatter about that first fit more than usual (`scatter_weights`).
+//!    Its standard error comes from batch means ([`BATCHES`] consecutive
+//!    batches), because the residuals of neighbouring samples are
+//!    correlated (the structure's own oscillation, friction):
+//!    `se = sd(batch means) / sqrt(batches)`. A segment whose mass is less
+//!    than [`SIGNIFICANCE`] standard errors is dropped.
 
 /// Share of the rated mass above which a sample counts as carrying.
 pub const DETECTION_SHARE: f64 = 0.03;
@@ -29,6 +33,11 @@ pub const MEDIAN_WINDOW_S: f64 = 0.1;
 
 /// Batches of the standard error.
 pub const BATCHES: usize = 8;
+
+/// Standard errors a segment's mass must exceed to be a lift: below, the
+/// run above the threshold is the balance's misfit (the inertia of an
+/// abrupt stop that the balance at 0.1 s knots smooths), not a payload.
+pub const SIGNIFICANCE: f64 = 2.0;
 
 /// The force balance of one sample.
 #[derive(Clone, Debug, PartialEq)]
@@ -107,12 +116,65 @@ fn crossing(t: &[f64], median: &[f64], level: f64, indices: impl Iterator<Item =
     None
 }
 
-/// Least-squares mass and batch-means standard error over `samples`.
-fn fit(samples: &[&ForceSample]) -> Option<(f64, f64)> {
-    let (num, den) = samples.iter().fold((0.0, 0.0), |(n, d), s| {
+/// Width of the window over which the scatter of the single-sample
+/// masses about a first fit weighs the samples, s.
+pub const SCATTER_WINDOW_S: f64 = 0.2;
+
+/// Weights of `samples` for the second fit about `mass`: the inverse of
+/// the local mean square of the single-sample masses' deviation from it
+/// (over [`SCATTER_WINDOW_S`]), no larger than the inverse of its median.
+/// Where the balance leaves something out (the structure ringing after a
+/// start, which the balance at the measured strokes does not see), the
+/// deviation is large and correlated over a few tenths of a second: those
+/// samples count less; calm samples all weigh the same.
+fn scatter_weights(samples: &[&ForceSample], mass: f64) -> Vec<f64> {
+    let t: Vec<f64> = samples.iter().map(|s| s.t).collect();
+    let sq: Vec<f64> = samples
+        .iter()
+        .map(|s| s.mass().map_or(0.0, |m| (m - mass).powi(2)))
+        .collect();
+    let (mut lo, mut hi, mut sum) = (0usize, 0usize, 0.0);
+    let mut local = Vec::with_capacity(sq.len());
+    for i in 0..sq.len() {
+        while hi < sq.len() && t[hi] <= t[i] + 0.5 * SCATTER_WINDOW_S {
+            sum += sq[hi];
+            hi += 1;
+        }
+        while t[lo] < t[i] - 0.5 * SCATTER_WINDOW_S {
+            sum -= sq[lo];
+            lo += 1;
+        }
+        local.push((sum / (hi - lo) as f64).max(0.0));
+    }
+    let mut sorted = local.clone();
+    sorted.sort_by(f64::total_cmp);
+    let floor = sorted[sorted.len() / 2].max(f64::MIN_POSITIVE);
+    local.iter().map(|&v| floor / v.max(floor)).collect()
+}
+
+/// Weighted least-squares sums `(sum w G (F - F0), sum w G^2)`.
+fn weighted_sums(samples: &[&ForceSample], weights: &[f64]) -> (f64, f64) {
+    samples.iter().zip(weights).fold((0.0, 0.0), |(n, d), (s, w)| {
         let (a, b) = s.sums();
-        (n + a, d + b)
-    });
+        (n + w * a, d + w * b)
+    })
+}
+
+/// Least-squares mass and batch-means standard error over `samples`:
+/// a first fit with equal weights, then one weighted by
+/// [`scatter_weights`] about it.
+fn fit(samples: &[&ForceSample], weighted: bool) -> Option<(f64, f64)> {
+    let ones = vec![1.0; samples.len()];
+    let (num, den) = weighted_sums(samples, &ones);
+    if den <= 0.0 {
+        return None;
+    }
+    let weights = if weighted {
+        scatter_weights(samples, num / den)
+    } else {
+        ones
+    };
+    let (num, den) = weighted_sums(samples, &weights);
     if den <= 0.0 {
         return None;
     }
@@ -121,12 +183,10 @@ fn fit(samples: &[&ForceSample]) -> Option<(f64, f64)> {
     let se = if per_batch >= 2 {
         let means: Vec<f64> = samples
             .chunks(per_batch)
+            .zip(weights.chunks(per_batch))
             .take(BATCHES)
-            .filter_map(|c| {
-                let (n, d) = c.iter().fold((0.0, 0.0), |(n, d), s| {
-                    let (a, b) = s.sums();
-                    (n + a, d + b)
-                });
+            .filter_map(|(c, w)| {
+                let (n, d) = weighted_sums(c, w);
                 (d > 0.0).then(|| n / d)
             })
             .collect();
@@ -144,8 +204,10 @@ fn fit(samples: &[&ForceSample]) -> Option<(f64, f64)> {
 }
 
 /// The lifts in `samples` (time order) of a payload of rated mass
-/// `rated_kg` whose weight passes over `transfer_s` (module docs).
-pub fn detect_lifts(samples: &[ForceSample], rated_kg: f64, transfer_s: f64) -> Vec<DetectedLift> {
+/// `rated_kg` whose weight passes over `transfer_s` (module docs); with
+/// `weighted` the second, scatter-weighted fit and the significance test
+/// (for the balance of the measured motion), else one fit with equal weights.
+pub fn detect_lifts(samples: &[ForceSample], rated_kg: f64, transfer_s: f64, weighted: bool) -> Vec<DetectedLift> {
     let usable: Vec<&ForceSample> = samples.iter().filter(|s| s.mass().is_some()).collect();
     if usable.len() < 3 {
         return Vec::new();
@@ -196,7 +258,7 @@ pub fn detect_lifts(samples: &[ForceSample], rated_kg: f64, transfer_s: f64) -> 
         } else {
             inner
         };
-        let Some((guess, _)) = fit(&guess_samples) else {
+        let Some((guess, _)) = fit(&guess_samples, weighted) else {
             continue;
         };
         let half = 0.5 * guess;
@@ -214,9 +276,13 @@ pub fn detect_lifts(samples: &[ForceSample], rated_kg: f64, transfer_s: f64) -> 
             .filter(|s| pick_up_s.is_none_or(|p| s.t >= p + transfer_s) && set_down_s.is_none_or(|d| s.t <= d))
             .collect();
         let fit_on = if carried.len() >= 3 { carried } else { guess_samples };
-        let Some((mass_kg, standard_error_kg)) = fit(&fit_on) else {
+        let Some((mass_kg, standard_error_kg)) = fit(&fit_on, weighted) else {
             continue;
         };
+        if weighted && mass_kg < SIGNIFICANCE * standard_error_kg {
+            // not told apart from no payload: the balance's own misfit
+            continue;
+        }
         lifts.push(DetectedLift {
             pick_up_s,
             set_down_s,
@@ -260,7 +326,7 @@ mod tests {
                 }
             })
             .collect();
-        let lifts = detect_lifts(&samples, 1000.0, transfer);
+        let lifts = detect_lifts(&samples, 1000.0, transfer, false);
         assert_eq!(lifts.len(), 2, "{lifts:?}");
         for (lift, (p, d, m)) in lifts.iter().zip([(1.0, 4.0, 700.0), (6.0, 9.0, 450.0)]) {
             assert!((lift.pick_up_s.unwrap() - p).abs() < 0.02, "{lift:?}");
@@ -285,10 +351,14 @@ mod tests {
                 })
                 .collect()
         };
-        let lifts = detect_lifts(&make(900.0), 1000.0, 0.5);
+        let lifts = detect_lifts(&make(900.0), 1000.0, 0.5, false);
         assert_eq!(lifts.len(), 1);
         assert_eq!((lifts[0].pick_up_s, lifts[0].set_down_s), (None, None));
         assert!((lifts[0].mass_kg - 900.0).abs() < 1.0);
-        assert!(detect_lifts(&make(0.0), 1000.0, 0.5).is_empty());
+        assert!(detect_lifts(&make(0.0), 1000.0, 0.5, false).is_empty());
+        // and weighted: the same lift (equal scatter throughout), nothing when empty
+        let weighted = detect_lifts(&make(900.0), 1000.0, 0.5, true);
+        assert!((weighted[0].mass_kg - 900.0).abs() < 1.0);
+        assert!(detect_lifts(&make(0.0), 1000.0, 0.5, true).is_empty());
     }
 }
