@@ -242,39 +242,45 @@ pub(super) fn force_samples(
     // the configurations at the measured strokes without payload (statics),
     // their rates (the motion the strokes impose), and the balance of that
     // motion without and with the rated payload (inertia as loads)
-    rods.model.signals.set(mass_signal, Signal::constant(0.0));
-    let start = State::at_rest(knots[0], rods.initial.u.clone());
-    let mut configurations = Vec::with_capacity(knots.len());
-    solve_static(&rods.model, &start, &knots, &options, |s| {
-        configurations.push(s.u.clone())
-    })
-    .map_err(|e| PayloadError::Statics(e.to_string()))?;
-    let moving = if payload.dynamic {
-        motion::states_with_rates(&rods.model, &knots, &configurations)
-    } else {
-        knots
+    let forces_of = |rods: &Machine, s: &State| -> Vec<f64> {
+        elements
             .iter()
-            .zip(&configurations)
-            .map(|(&t, u)| State::at_rest(t, u.clone()))
+            .map(|&e| -rods.model.element_outputs(e, s.t, &s.u, &s.v, &s.a)[0])
             .collect()
     };
-    let mut balance = |mass: f64| -> Result<Vec<Vec<f64>>, PayloadError> {
+    let at_blocks =
+        |forces: &[Vec<f64>]| -> Vec<Vec<f64>> { times.iter().map(|&t| at_time(&knots, forces, t)).collect() };
+    let statics = |rods: &mut Machine, mass: f64| -> Result<Vec<State>, PayloadError> {
         rods.model.signals.set(mass_signal, Signal::constant(mass));
-        let mut levels = moving.clone();
-        solve_at_rates(&rods.model, &mut levels, &options.newton).map_err(|e| PayloadError::Statics(e.to_string()))?;
-        let forces: Vec<Vec<f64>> = levels
-            .iter()
-            .map(|s| {
-                elements
-                    .iter()
-                    .map(|&e| -rods.model.element_outputs(e, s.t, &s.u, &s.v, &s.a)[0])
-                    .collect()
-            })
-            .collect();
-        Ok(times.iter().map(|&t| at_time(&knots, &forces, t)).collect())
+        let start = State::at_rest(knots[0], rods.initial.u.clone());
+        let mut states = Vec::with_capacity(knots.len());
+        solve_static(&rods.model, &start, &knots, &options, |s| states.push(s.clone()))
+            .map_err(|e| PayloadError::Statics(e.to_string()))?;
+        Ok(states)
     };
-    let empty = balance(0.0)?;
-    let rated = balance(payload.rated_mass_kg)?;
+    let empty_statics = statics(&mut rods, 0.0)?;
+    let (empty, rated) = if payload.dynamic {
+        // the motion the strokes impose, and its balance without and with the payload
+        let configurations: Vec<Vec<f64>> = empty_statics.into_iter().map(|s| s.u).collect();
+        let moving = motion::states_with_rates(&rods.model, &knots, &configurations);
+        let mut balance = |mass: f64| -> Result<Vec<Vec<f64>>, PayloadError> {
+            rods.model.signals.set(mass_signal, Signal::constant(mass));
+            let mut levels = moving.clone();
+            solve_at_rates(&rods.model, &mut levels, &options.newton)
+                .map_err(|e| PayloadError::Statics(e.to_string()))?;
+            Ok(at_blocks(
+                &levels.iter().map(|s| forces_of(&rods, s)).collect::<Vec<_>>(),
+            ))
+        };
+        (balance(0.0)?, balance(payload.rated_mass_kg)?)
+    } else {
+        let empty: Vec<Vec<f64>> = empty_statics.iter().map(|s| forces_of(&rods, s)).collect();
+        let rated: Vec<Vec<f64>> = statics(&mut rods, payload.rated_mass_kg)?
+            .iter()
+            .map(|s| forces_of(&rods, s))
+            .collect();
+        (at_blocks(&empty), at_blocks(&rated))
+    };
     let velocities: Vec<Vec<f64>> = (0..cylinders.len())
         .map(|k| stroke_rates(&times, &values.iter().map(|row| row[k][2]).collect::<Vec<_>>()))
         .collect();
