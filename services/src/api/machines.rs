@@ -10,7 +10,6 @@ use serde::Serialize;
 use crate::machine_source::{format_name, resolve_machine};
 use crate::server::auth::Authed;
 use crate::server::{ApiError, AppState};
-use crate::twin::follow_machine_file;
 
 /// A machine in the list.
 #[derive(Clone, Debug, Serialize, utoipa::ToSchema)]
@@ -107,16 +106,8 @@ pub async fn upload(
         .store
         .put_machine(&tenant.id, &name, format_name(format), text)
         .await?;
-    // the assets naming it follow the new file (a new version, their runs queued again)
-    let mut changed = false;
-    for asset in state.store.assets(&tenant.id).await? {
-        if asset.fields.machine == name {
-            changed |= follow_machine_file(&state.store, &tenant.id, &asset).await?.is_some();
-        }
-    }
-    if changed {
-        state.jobs.wake();
-    }
+    // the assets naming it keep the version they run until each is moved
+    // explicitly (PUT /api/v1/assets/{id} makes the file as it is now a new version)
     Ok((StatusCode::CREATED, Json(detail(&name, false, format, text, &machine))))
 }
 

@@ -463,3 +463,54 @@ async fn the_twin_recalibrates_itself_and_follows_an_aerated_machine() {
     stop.send(true).unwrap();
     let _ = pool.await;
 }
+
+/// A new upload of an asset's machine file leaves the asset on the version
+/// it runs; `PUT /api/v1/assets/{id}` moves it to the file as it is then
+/// (a new file version), once: the same PUT again adds nothing.
+#[tokio::test]
+async fn an_asset_moves_to_a_new_machine_file_only_when_asked() {
+    let (store, _dir) = store().await;
+    let (_, key) = store.create_key("acme").await.unwrap();
+    let app = router(app_state(store.clone(), 0, None, UploadLimits::default()));
+    let text = builtin::find("cmm-lift")
+        .unwrap()
+        .text
+        .replacen("name = \"cmm-lift\"", "name = \"my-lift\"", 1);
+    assert!(text.contains("name = \"my-lift\""), "the built-in's name line");
+    let upload = |text: String| {
+        let app = app.clone();
+        let key = key.clone();
+        async move {
+            let request = Request::builder()
+                .method("POST")
+                .uri("/api/v1/machines")
+                .header(header::AUTHORIZATION, format!("Bearer {key}"))
+                .header(header::CONTENT_TYPE, "application/toml")
+                .body(Body::from(text))
+                .unwrap();
+            app.oneshot(request).await.unwrap().status()
+        }
+    };
+    assert_eq!(upload(text.clone()).await, StatusCode::CREATED);
+    let fields = json!({"machine": "my-lift", "serial": "SN-9", "commissioned": "2026-01-05"});
+    let (_, asset) = call(&app, "POST", "/api/v1/assets", &key, Some(fields.clone())).await;
+    let base = format!("/api/v1/assets/{}", asset["id"].as_str().unwrap());
+    let changed = format!("{text}\n# a comment changes the file\n");
+    assert_eq!(upload(changed.clone()).await, StatusCode::CREATED);
+    let (_, versions) = call(&app, "GET", &format!("{base}/machine-versions"), &key, None).await;
+    assert_eq!(
+        versions.as_array().unwrap().len(),
+        1,
+        "the upload moved the asset: {versions}"
+    );
+    for expected in [2, 2] {
+        let (status, body) = call(&app, "PUT", &base, &key, Some(fields.clone())).await;
+        assert_eq!(status, StatusCode::OK, "{body}");
+        let (_, versions) = call(&app, "GET", &format!("{base}/machine-versions"), &key, None).await;
+        assert_eq!(versions.as_array().unwrap().len(), expected, "{versions}");
+    }
+    let (_, v2) = call(&app, "GET", &format!("{base}/machine-versions/2"), &key, None).await;
+    assert_eq!(v2.as_str(), Some(changed.as_str()));
+    let (_, v1) = call(&app, "GET", &format!("{base}/machine-versions/1"), &key, None).await;
+    assert_eq!(v1.as_str(), Some(text.as_str()));
+}
