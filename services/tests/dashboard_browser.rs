@@ -94,6 +94,7 @@ fn demo_data() -> MemoryDashboardData {
             allowed_damage: 0.5,
             remaining_hours: (i < 2).then_some(52_000.0 / (1.0 + 10.0 * i as f64)),
             end_of_life: (i < 2).then(|| format!("20{}-06-30", 45 - 10 * i)),
+            remaining_years: (i < 2).then_some(52_000.0 / (1.0 + 10.0 * i as f64) / (6.0 * 365.25)),
             last_run: (i < 2).then(|| run.clone()),
         })
         .collect();
@@ -643,6 +644,18 @@ fn percent(fraction: f64) -> String {
     }
 }
 
+/// The fleet page's way of showing a damage share: none, too little to
+/// matter (under 1e-7 %), or the percentage.
+fn damage_share(fraction: f64) -> String {
+    if fraction == 0.0 {
+        "0 %".to_string()
+    } else if fraction.abs() < 1e-9 {
+        "no measurable damage".to_string()
+    } else {
+        percent(fraction)
+    }
+}
+
 /// The page's way of showing hours: rounded, thin spaces between groups of three digits.
 fn hours(h: f64) -> String {
     let digits = (h.round() as i64).to_string();
@@ -710,13 +723,17 @@ fn real_demo_service_dashboard_shows_the_api_figures() {
         match worst(life["hot_spots"].as_array().expect("hot spots")) {
             Some(spot) => {
                 assert!(row.contains(spot["hot_spot"].as_str().expect("name")), "{row}");
-                let damage = percent(spot["damage"].as_f64().expect("damage"));
+                let damage = damage_share(spot["damage"].as_f64().expect("damage"));
                 assert!(row.contains(&damage), "{damage} not in {row}");
-                if let Some(h) = spot["remaining_hours"].as_f64() {
-                    assert!(row.contains(&hours(h)), "{} not in {row}", hours(h));
-                }
-                if let Some(date) = spot["end_of_life"].as_str() {
-                    assert!(row.contains(&format!("until {date}")), "{date} not in {row}");
+                let per_day = asset["hours_per_day"].as_f64().expect("hours per day");
+                match spot["remaining_hours"].as_f64() {
+                    Some(h) if h / (per_day * 365.25) <= 100.0 => {
+                        assert!(row.contains(&hours(h)), "{} not in {row}", hours(h));
+                        if let Some(date) = spot["end_of_life"].as_str() {
+                            assert!(row.contains(&format!("until {date}")), "{date} not in {row}");
+                        }
+                    }
+                    _ => assert!(row.contains("more than 100 years"), "{row}"),
                 }
             }
             None => assert!(row.contains('–'), "{row}"),

@@ -17,8 +17,14 @@ pub const PLOT_RIGHT: f64 = 468.0;
 pub const PLOT_TOP: f64 = 12.0;
 pub const PLOT_BOTTOM: f64 = 222.0;
 
-/// Okabe-Ito colours (distinguishable with the common colour-vision deficiencies).
-pub const PALETTE: [&str; 6] = ["#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9"];
+/// Twelve colours, distinct on white: the Okabe-Ito set without its black
+/// and yellow (distinguishable with the common colour-vision deficiencies),
+/// then six darker ones of Paul Tol's "muted" scheme; a chart with more
+/// series starts again.
+pub const PALETTE: [&str; 12] = [
+    "#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#332288", "#117733", "#882255", "#AA4499",
+    "#999933", "#661100",
+];
 
 /// The colour of the `index`-th series.
 pub fn colour(index: usize) -> &'static str {

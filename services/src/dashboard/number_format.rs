@@ -15,6 +15,11 @@ pub fn fixed(value: Option<f64>, decimals: usize) -> String {
 /// Percentages below this (and not zero) are written in scientific notation.
 const SMALLEST_FIXED_PERCENT: f64 = 0.005;
 
+/// Damage below this share (1e-7 %: a billion such duty cycles would not
+/// use up a weld) reads "no measurable damage", not a figure nobody can act
+/// on (`2.11e-53 %`).
+const SMALLEST_SHOWN_DAMAGE: f64 = 1e-9;
+
 /// A damage fraction as a percentage: `0.1234` -> `12.34 %`; a nonzero
 /// percentage that two decimals would show as zero in scientific notation
 /// with three significant digits: `2.5e-9` -> `2.50e-7 %`.
@@ -32,12 +37,30 @@ pub fn percent(fraction: Option<f64>) -> String {
     }
 }
 
-/// Scientific notation with three decimals (`1.235e-7`) for tiny values such as the
-/// damage of one run, or [`MISSING`].
-pub fn scientific(value: Option<f64>) -> String {
-    match value {
-        Some(v) if v.is_finite() => format!("{v:.3e}"),
-        _ => MISSING.to_string(),
+/// A damage fraction as people read it: `0 %` when there is none, "no
+/// measurable damage" when there is too little to matter, else [`percent`].
+pub fn damage_share(fraction: Option<f64>) -> String {
+    match fraction {
+        Some(f) if f == 0.0 => "0 %".to_string(),
+        Some(f) if f.is_finite() && f.abs() < SMALLEST_SHOWN_DAMAGE => "no measurable damage".to_string(),
+        other => percent(other),
+    }
+}
+
+/// Lives longer than this many years read "more than 100 years".
+pub const LONGEST_SHOWN_YEARS: f64 = 100.0;
+
+/// A remaining life in calendar time at the asset's usage: `more than 100
+/// years`, `about 12 years`, `about 7 months`, `less than a month`.
+pub fn calendar_life(years: Option<f64>) -> String {
+    match years {
+        Some(y) if y.is_infinite() && y > 0.0 => format!("more than {LONGEST_SHOWN_YEARS:.0} years"),
+        Some(y) if !y.is_finite() => MISSING.to_string(),
+        Some(y) if y > LONGEST_SHOWN_YEARS => format!("more than {LONGEST_SHOWN_YEARS:.0} years"),
+        Some(y) if y >= 2.0 => format!("about {y:.0} years"),
+        Some(y) if y * 12.0 >= 1.0 => format!("about {:.0} months", y * 12.0),
+        Some(_) => "less than a month".to_string(),
+        None => MISSING.to_string(),
     }
 }
 
@@ -112,8 +135,6 @@ mod tests {
         assert_eq!(percent(Some(0.12345)), "12.35 %");
         assert_eq!(hours(Some(1_234_567.4)), "1\u{2009}234\u{2009}567 h");
         assert_eq!(hours(Some(999.0)), "999 h");
-        assert_eq!(scientific(Some(1.23456e-7)), "1.235e-7");
-        assert_eq!(scientific(Some(f64::NAN)), MISSING);
         assert_eq!(tick_label(2.5, 0.5), "2.5");
         assert_eq!(tick_label(-0.0001, 0.01), "0.00");
         assert_eq!(tick_label(200.0, 50.0), "200");
@@ -136,5 +157,23 @@ mod tests {
         for pair in labels.windows(2) {
             assert_ne!(pair[0], pair[1], "{labels:?}");
         }
+    }
+
+    /// Damage people read: none, too little to matter, or the percentage;
+    /// lives in calendar time, unlimited ones as more than 100 years.
+    #[test]
+    fn damage_and_life_read_as_people_say_them() {
+        assert_eq!(damage_share(Some(0.0)), "0 %");
+        assert_eq!(damage_share(Some(2.11e-55)), "no measurable damage");
+        assert_eq!(damage_share(Some(9.9e-10)), "no measurable damage");
+        assert_eq!(damage_share(Some(9.5e-6)), "9.50e-4 %");
+        assert_eq!(damage_share(Some(0.05)), "5.00 %");
+        assert_eq!(damage_share(None), MISSING);
+        assert_eq!(calendar_life(Some(5.7e6)), "more than 100 years");
+        assert_eq!(calendar_life(Some(f64::INFINITY)), "more than 100 years");
+        assert_eq!(calendar_life(Some(12.4)), "about 12 years");
+        assert_eq!(calendar_life(Some(0.6)), "about 7 months");
+        assert_eq!(calendar_life(Some(0.05)), "less than a month");
+        assert_eq!(calendar_life(Some(f64::NAN)), MISSING);
     }
 }

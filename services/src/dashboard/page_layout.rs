@@ -32,6 +32,17 @@ td.num,th.num{text-align:right;font-variant-numeric:tabular-nums}
 .meter{display:block;height:.35rem;margin-top:.2rem;background:#e4e8ec;border-radius:2px;overflow:hidden}
 .meter span{display:block;height:100%;background:var(--accent)}
 .meter.high span{background:var(--bad)}
+tr.urgency-act td:first-child{box-shadow:inset 6px 0 0 #D55E00}
+tr.urgency-plan td:first-child{box-shadow:inset 6px 0 0 #E69F00}
+tr.urgency-fine td:first-child{box-shadow:inset 6px 0 0 #009E73}
+tr.urgency-unknown td:first-child{box-shadow:inset 6px 0 0 #c9ced4}
+small.urgency-act,span.urgency-act{color:#a33d00;font-weight:600}
+small.urgency-plan,span.urgency-plan{color:#8a5a00;font-weight:600}
+small.urgency-fine,span.urgency-fine{color:#00694d;font-weight:600}
+small.urgency-unknown,.no-telemetry{color:var(--muted)}
+.legend{color:var(--muted);font-size:.9rem}
+table.fleet td.num{white-space:nowrap}
+td code{overflow-wrap:anywhere;font-size:.85em}
 .charts{display:grid;grid-template-columns:repeat(auto-fill,minmax(min(100%,440px),1fr));gap:1rem;margin-top:1rem}
 figure.chart{margin:0;padding:.6rem;background:var(--card);border:1px solid var(--line);border-radius:6px}
 figure.chart figcaption{font-weight:600;margin-bottom:.3rem}

@@ -4,7 +4,7 @@
 //! damage per hot spot; a finished run links its Rerun recording.
 
 use super::escape::{encode_path_segment, escape_html};
-use super::number_format::{MISSING, fixed, percent, scientific};
+use super::number_format::{MISSING, fixed, percent};
 use super::page_layout::{cell, page, status_badge};
 use super::view_model::{RunStatus, RunView};
 use crate::jobs::PayloadSummary;
@@ -52,12 +52,14 @@ pub fn run_page(view: &RunView) -> String {
     if view.drive_modes.is_empty() {
         body.push_str(r#"<p class="notice">No inputs reported yet.</p>"#);
     } else {
-        body.push_str(r#"<table class="cards modes"><thead><tr><th>Input</th><th>Driven by</th></tr></thead><tbody>"#);
+        body.push_str(
+            r#"<table class="cards modes"><thead><tr><th>Input</th><th>What drove it</th></tr></thead><tbody>"#,
+        );
         for row in &view.drive_modes {
             body.push_str(&format!(
                 "<tr>{}{}</tr>",
                 cell("Input", "", &escape_html(&row.input)),
-                cell("Driven by", "", &escape_html(&row.mode))
+                cell("What drove it", "", &escape_html(drive_words(&row.mode)))
             ));
         }
         body.push_str("</tbody></table>");
@@ -117,12 +119,24 @@ pub fn run_page(view: &RunView) -> String {
                     "num",
                     &format!("{} MPa", fixed(Some(spot.min_stress_mpa), 1))
                 ),
-                cell("Damage of this run", "num", &scientific(Some(spot.damage))),
+                cell("Damage of this run", "num", &percent(Some(spot.damage))),
             ));
         }
         body.push_str("</tbody></table>");
     }
     page("Run", Some(&view.tenant.name), &body)
+}
+
+/// What a drive mode (`core::twin::DriveMode`) means for the run, in words.
+pub fn drive_words(mode: &str) -> &str {
+    match mode {
+        "valve" => "the recorded valve spool signal; the model computes the pressures and the motion from it",
+        "pressure" => "the recorded pressure, imposed on the model",
+        "stroke" => "the recorded cylinder stroke, imposed on the model; the pressures follow from it",
+        "signal" => "the recorded signal of the same name",
+        "scenario" => "the machine file's own scenario: no channel of this duty cycle drives it",
+        other => other,
+    }
 }
 
 /// Where each payload's mass came from and its lifts.

@@ -136,6 +136,10 @@ impl StoreDashboardData {
             allowed_damage: asset.fields.allowed_damage,
             remaining_hours: worst.and_then(|w| w.remaining_hours),
             end_of_life: worst.and_then(|w| w.end_of_life.clone()),
+            remaining_years: worst.filter(|_| !runs.is_empty()).map(|w| {
+                w.remaining_hours
+                    .map_or(f64::INFINITY, |h| h / (asset.fields.hours_per_day * 365.25))
+            }),
             last_run: runs.first().map(link),
         })
     }

@@ -68,6 +68,10 @@ pub struct FleetRow {
     pub remaining_hours: Option<f64>,
     /// Expected end-of-life date of the worst hot spot (`YYYY-MM-DD`).
     pub end_of_life: Option<String>,
+    /// The remaining life in calendar years at the asset's planned usage
+    /// (infinite: no damage accrues).
+    #[serde(default)]
+    pub remaining_years: Option<f64>,
     pub last_run: Option<RunLink>,
 }
 

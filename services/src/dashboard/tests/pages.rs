@@ -24,12 +24,39 @@ fn assert_safe(html: &str) {
 fn fleet_page_lists_every_asset_with_escaped_text() {
     let html = fleet_page(&fixture::fleet());
     assert_safe(&html);
-    assert_eq!(html.matches("<tr data-asset=").count(), 2);
+    assert_eq!(html.matches("<tr data-asset=").count(), 4);
     assert!(html.contains(r#"<a href="/assets/a1">"#));
     assert!(html.contains(r#"<a href="/runs/r%2F1">"#), "ids are encoded in links");
     assert!(html.contains("1.23 %") && html.contains("41\u{2009}234 h") && html.contains("until 2041-05-02"));
     assert!(html.contains(r#"data-label="Damage""#), "cards on narrow screens");
     assert!(html.contains("–"));
+}
+
+/// The most urgent asset first (90 % of its allowed damage, 8 months left),
+/// then by remaining life, an asset without telemetry last with how to send
+/// some; an unlimited life and a negligible damage read as people say them.
+#[test]
+fn fleet_page_puts_the_most_urgent_first_and_says_what_numbers_mean() {
+    let html = fleet_page(&fixture::fleet());
+    let at = |id: &str| html.find(&format!(r#"<tr data-asset="{id}""#)).unwrap();
+    assert!(
+        at("a3") < at("a1") && at("a1") < at("a4") && at("a4") < at("a2"),
+        "urgency order"
+    );
+    assert!(html.contains(r#"<tr data-asset="a3" class="urgency-act">"#));
+    assert!(html.contains(r#"<tr data-asset="a1" class="urgency-fine">"#));
+    assert!(html.contains(r#"<tr data-asset="a2" class="urgency-unknown">"#));
+    assert!(html.contains("about 8 months") && html.contains("about 14 years"));
+    assert!(html.contains("more than 100 years") && html.contains("no measurable damage"));
+    assert!(
+        !html.contains("e-5") && !html.contains("e13"),
+        "no figure nobody can act on"
+    );
+    assert!(html.contains("no telemetry yet") && html.contains("<code>POST /api/v1/assets/a2/duty-cycles</code>"));
+    assert!(
+        html.contains("<strong>rear lug</strong>"),
+        "the worst hot spot stands out"
+    );
 }
 
 /// An empty fleet explains how to add an asset.
@@ -153,8 +180,8 @@ fn run_page_shows_status_fits_and_hot_spots() {
     assert!(html.contains(r#"<span class="status done">done</span>"#));
     assert!(html.contains(r#"<progress max="1" value="1.000">"#));
     assert!(html.contains("3.200 bar") && html.contains("9.800 bar") && html.contains("6000"));
-    assert!(html.contains("120.0 MPa") && html.contains("2.500e-7"));
-    assert!(html.contains("valve"));
+    assert!(html.contains("120.0 MPa") && html.contains("2.50e-5 %"), "damage in %");
+    assert!(html.contains("the recorded valve spool signal; the model computes"));
     // the estimated cassette of the lift, its share of the rated mass, and
     // the warning naming the sensor the model does not follow
     assert!(html.contains("3598 &plusmn; 3 kg"), "{html}");

@@ -111,7 +111,7 @@ async fn pages_with_a_session_render() {
     assert_eq!(response.headers()[header::CACHE_CONTROL], "no-store");
     let csp = response.headers()[header::CONTENT_SECURITY_POLICY].to_str().unwrap();
     assert!(csp.starts_with("default-src 'none'") && !csp.contains("script-src"));
-    assert_eq!(body(response).await.matches("<tr data-asset=").count(), 2);
+    assert_eq!(body(response).await.matches("<tr data-asset=").count(), 4);
     assert_eq!(get("/assets/a1", Some(KEY)).await.status(), StatusCode::OK);
     assert_eq!(get("/runs/r%2F1", Some(KEY)).await.status(), StatusCode::OK);
     assert_eq!(get("/assets/missing", Some(KEY)).await.status(), StatusCode::NOT_FOUND);
