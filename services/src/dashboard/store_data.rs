@@ -170,6 +170,8 @@ impl StoreDashboardData {
                 histogram_spot = Some((h.id.clone(), mpa));
             }
         }
+        // by name, as the damage history: one colour per hot spot on every chart
+        stress.sort_by(|a, b| a.name.cmp(&b.name));
         let rainflow = match histogram_spot {
             Some((hot_spot, mpa)) => {
                 let cycles = cycles_of(&mpa).map_err(failed)?;
@@ -303,6 +305,8 @@ impl DashboardData for StoreDashboardData {
                 }),
             }
         }
+        // by name, as the stress series: one colour per hot spot on every chart
+        damage_history.sort_by(|a, b| a.hot_spot.cmp(&b.hot_spot));
         if let Some(commissioned) = CivilDate::parse(&asset.fields.commissioned) {
             let start = DamagePoint {
                 time_unix_s: commissioned.days_since_epoch() as f64 * 86_400.0,
