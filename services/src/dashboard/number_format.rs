@@ -41,7 +41,7 @@ pub fn percent(fraction: Option<f64>) -> String {
 /// measurable damage" when there is too little to matter, else [`percent`].
 pub fn damage_share(fraction: Option<f64>) -> String {
     match fraction {
-        Some(f) if f == 0.0 => "0 %".to_string(),
+        Some(0.0) => "0 %".to_string(),
         Some(f) if f.is_finite() && f.abs() < SMALLEST_SHOWN_DAMAGE => "no measurable damage".to_string(),
         other => percent(other),
     }

@@ -124,7 +124,10 @@ async fn store_data_shows_the_stored_cmm_lift_run_to_its_tenant_only() {
     }
     let last_run = view.last_run.unwrap();
     assert_eq!(last_run.stress.len(), summary.hot_spots.len());
-    for (series, h) in last_run.stress.iter().zip(&summary.hot_spots) {
+    // in name order, as the damage history (one colour per hot spot)
+    let mut by_name: Vec<_> = summary.hot_spots.iter().collect();
+    by_name.sort_by(|a, b| a.id.cmp(&b.id));
+    for (series, h) in last_run.stress.iter().zip(by_name) {
         let top = series.max.iter().chain(&series.value).copied().fold(f64::MIN, f64::max);
         assert_eq!((series.name.as_str(), top), (h.id.as_str(), h.max_stress_mpa));
     }
