@@ -18,6 +18,8 @@ mod runs;
 mod sensors;
 mod series;
 #[cfg(test)]
+pub(crate) mod test_client;
+#[cfg(test)]
 mod tests_alerts;
 #[cfg(test)]
 mod tests_hour_meter;

@@ -1,27 +1,14 @@
 //! Alert thresholds, webhook and alerts through the router; the remaining
 //! life gauge on /metrics for a counted asset.
 
-use axum::body::Body;
-use axum::http::{Request, StatusCode, header};
+use axum::http::StatusCode;
 use serde_json::{Value, json};
-use tower::ServiceExt;
+
+use super::test_client::call_text as call;
 
 use crate::jobs::tests_life::{THREE_CYCLES_MPA, count_synthetic_run, store};
 use crate::server::{UploadLimits, app_state, router};
 use crate::store::NewAsset;
-
-async fn call(app: &axum::Router, method: &str, uri: &str, key: &str, body: Option<Value>) -> (StatusCode, String) {
-    let request = Request::builder()
-        .method(method)
-        .uri(uri)
-        .header(header::AUTHORIZATION, format!("Bearer {key}"))
-        .header(header::CONTENT_TYPE, "application/json");
-    let body = body.map_or(Body::empty(), |b| Body::from(b.to_string()));
-    let response = app.clone().oneshot(request.body(body).unwrap()).await.unwrap();
-    let status = response.status();
-    let bytes = axum::body::to_bytes(response.into_body(), 1 << 20).await.unwrap();
-    (status, String::from_utf8(bytes.to_vec()).unwrap())
-}
 
 /// Bad thresholds and webhooks are 422s naming the field; thresholds
 /// crossed at once raise an alert that `GET /api/v1/alerts` lists;

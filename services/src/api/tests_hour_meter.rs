@@ -2,10 +2,10 @@
 //! bad input is a 422 naming the field and stores nothing; the life report
 //! declares the hours between the first and the latest reading.
 
-use axum::body::Body;
-use axum::http::{Request, StatusCode, header};
+use axum::http::StatusCode;
 use serde_json::{Value, json};
-use tower::ServiceExt;
+
+use super::test_client::call;
 
 use crate::server::{UploadLimits, app_state, router};
 use crate::store::{Store, new_id};
@@ -26,19 +26,6 @@ async fn app() -> (axum::Router, String, TempDir) {
         .unwrap();
     let (_, key) = store.create_key("acme").await.unwrap();
     (router(app_state(store, 0, None, UploadLimits::default())), key, dir)
-}
-
-async fn call(app: &axum::Router, method: &str, uri: &str, key: &str, body: Option<Value>) -> (StatusCode, Value) {
-    let request = Request::builder()
-        .method(method)
-        .uri(uri)
-        .header(header::AUTHORIZATION, format!("Bearer {key}"))
-        .header(header::CONTENT_TYPE, "application/json");
-    let body = body.map_or(Body::empty(), |b| Body::from(b.to_string()));
-    let response = app.clone().oneshot(request.body(body).unwrap()).await.unwrap();
-    let status = response.status();
-    let bytes = axum::body::to_bytes(response.into_body(), 1 << 20).await.unwrap();
-    (status, serde_json::from_slice(&bytes).unwrap_or(Value::Null))
 }
 
 fn asset(method: Option<&str>) -> Value {

@@ -8,7 +8,7 @@
 
 use hydrotwin_core::machine::builtin;
 
-use crate::api::upload::{parse_csv, validate};
+use crate::api::upload::{ParsedUpload, parse_csv, validate};
 use crate::machine_source::resolve_machine;
 use crate::server::{AppState, UploadLimits};
 use crate::store::{NewAsset, NewDutyCycle, StoreError};
@@ -69,19 +69,30 @@ pub async fn seed_demo(state: &AppState) -> Result<String, StoreError> {
         .await
         .unwrap_or(false);
         if fits {
-            state
-                .store
-                .accept_duty_cycle(&NewDutyCycle {
-                    tenant: &tenant.id,
-                    asset: &asset.id,
-                    start_s: parsed.start_s.unwrap_or(0.0),
-                    duty: &parsed.duty,
-                    idempotency: None,
-                })
-                .await?;
+            queue_recorded(state, &tenant.id, &asset.id, &parsed).await?;
         }
     }
     super::demo_twin::seed_aerated_twin(state, &tenant).await?;
     state.jobs.wake();
     Ok(key)
+}
+
+/// Stores a recorded duty cycle of the demo for `asset` and queues its run.
+pub(super) async fn queue_recorded(
+    state: &AppState,
+    tenant: &str,
+    asset: &str,
+    parsed: &ParsedUpload,
+) -> Result<(), StoreError> {
+    state
+        .store
+        .accept_duty_cycle(&NewDutyCycle {
+            tenant,
+            asset,
+            start_s: parsed.start_s.unwrap_or(0.0),
+            duty: &parsed.duty,
+            idempotency: None,
+        })
+        .await?;
+    Ok(())
 }

@@ -6,7 +6,7 @@
 //! version: the dashboard's twin section shows it happen.
 
 use crate::api::upload::parse_csv;
-use crate::store::{NewAsset, NewDutyCycle, RecalibrationPolicy, StoreError, Tenant};
+use crate::store::{NewAsset, RecalibrationPolicy, StoreError, Tenant};
 use crate::twin::{DEFAULT_FIT_RATIO, follow_machine_file};
 
 const AERATED: [&str; 2] = [
@@ -51,16 +51,7 @@ pub async fn seed_aerated_twin(state: &crate::server::AppState, tenant: &Tenant)
         .await?;
     for csv in AERATED {
         let parsed = parse_csv(csv.as_bytes()).map_err(|e| StoreError::corrupt("demo duty cycle", e))?;
-        state
-            .store
-            .accept_duty_cycle(&NewDutyCycle {
-                tenant: &tenant.id,
-                asset: &asset.id,
-                start_s: parsed.start_s.unwrap_or(0.0),
-                duty: &parsed.duty,
-                idempotency: None,
-            })
-            .await?;
+        super::demo::queue_recorded(state, &tenant.id, &asset.id, &parsed).await?;
     }
     Ok(())
 }

@@ -28,6 +28,7 @@ use serde_json::{Value, json};
 use tokio::sync::watch;
 use tower::ServiceExt;
 
+use crate::api::test_client::call;
 use crate::jobs::tests_life::store;
 use crate::server::{UploadLimits, app_state, router};
 use crate::store::{RunStatus, Store};
@@ -38,20 +39,6 @@ const OFFSET: &str = "sensors.p-lift-a.offset";
 const TRUE_BULK_MODULUS_MPA: f64 = 733.0;
 const TRUE_OFFSET_BAR: f64 = 3.0;
 const NOISE_BAR: f64 = 0.5;
-
-async fn call(app: &axum::Router, method: &str, uri: &str, key: &str, body: Option<Value>) -> (StatusCode, Value) {
-    let request = Request::builder()
-        .method(method)
-        .uri(uri)
-        .header(header::AUTHORIZATION, format!("Bearer {key}"))
-        .header(header::CONTENT_TYPE, "application/json");
-    let body = body.map_or(Body::empty(), |b| Body::from(b.to_string()));
-    let response = app.clone().oneshot(request.body(body).unwrap()).await.unwrap();
-    let status = response.status();
-    let bytes = axum::body::to_bytes(response.into_body(), 1 << 26).await.unwrap();
-    let text = String::from_utf8(bytes.to_vec()).unwrap();
-    (status, serde_json::from_str(&text).unwrap_or(Value::String(text)))
-}
 
 fn field(name: &str) -> (FieldRecipe, FieldData) {
     let path = format!("{}/../tests/field/{name}.toml", env!("CARGO_MANIFEST_DIR"));
