@@ -461,9 +461,9 @@ fn dashboard_renders_in_headless_chromium() {
         "damage, payload per lift, two calibrated parameters, fit per run, stress, rainflow, comparison charts"
     );
     let paths = series_paths(&asset);
-    // Two damage histories, the payload per lift, the two parameters'
+    // Two damage histories and the worst one's projection, the payload per lift, the two parameters
     // estimates, the fit per run, one stress series, measured and model pressure.
-    assert_eq!(paths.len(), 9, "{paths:?}");
+    assert_eq!(paths.len(), 10, "{paths:?}");
     for text in [
         "machine version 6 of 6, calibrated",
         "fluid.bulk_modulus_mpa = 760 ± 20",

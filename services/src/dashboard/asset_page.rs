@@ -5,7 +5,7 @@
 //! model-vs-measured pressures and strokes.
 
 use super::chart_frame::{Axis, TickFormat};
-use super::damage_chart::damage_chart;
+use super::damage_chart::{damage_chart, worst_projection};
 use super::escape::{encode_path_segment, escape_html};
 use super::histogram_chart::{Bar, Histogram};
 use super::line_chart::{ChartSeries, LineChart, LineStyle, ReferenceLine, Shape};
@@ -40,7 +40,11 @@ pub fn asset_page(view: &AssetView) -> String {
         body.push_str(&duty_section(duty));
     }
     body.push_str(r#"<div class="charts">"#);
-    body.push_str(&damage_chart(&view.damage_history, Some(view.allowed_damage)));
+    body.push_str(&damage_chart(
+        &view.damage_history,
+        Some(view.allowed_damage),
+        worst_projection(&view.hot_spots, &view.damage_history),
+    ));
     if view.rated_payload_kg.is_some() {
         body.push_str(&lift_chart(view));
     }
@@ -216,6 +220,7 @@ fn stress_chart(series: &[DecimatedSeries]) -> String {
                 band: (!s.min.is_empty() && !s.max.is_empty()).then_some((s.min.as_slice(), s.max.as_slice())),
                 style: LineStyle::Solid,
                 shape: Shape::Linear,
+                colour: None,
             })
             .collect(),
         references: Vec::new(),
@@ -276,6 +281,7 @@ fn comparison_chart(comparison: &SensorComparison) -> String {
                 band: None,
                 style: LineStyle::Solid,
                 shape: Shape::Linear,
+                colour: None,
             },
             ChartSeries {
                 name: "model",
@@ -284,6 +290,7 @@ fn comparison_chart(comparison: &SensorComparison) -> String {
                 band: None,
                 style: LineStyle::Dashed,
                 shape: Shape::Linear,
+                colour: None,
             },
         ],
         references: Vec::new(),
@@ -327,6 +334,7 @@ fn lift_chart(view: &AssetView) -> String {
             band: Some((&lower, &upper)),
             style: LineStyle::Solid,
             shape: Shape::Linear,
+            colour: None,
         }],
         references: view
             .rated_payload_kg

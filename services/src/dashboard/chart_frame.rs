@@ -133,6 +133,9 @@ impl Frame {
             TickFormat::Date => {
                 const DAY: f64 = 86_400.0;
                 let Extent { min, max } = self.x.domain();
+                if max - min > 2.0 * 365.25 * DAY {
+                    return year_ticks(min, max);
+                }
                 let step = nice_step((max - min) / DAY / 3.0).max(1.0).round() * DAY;
                 let first = (min / step).ceil() as i64;
                 let last = (max / step).floor() as i64;
@@ -143,6 +146,24 @@ impl Frame {
             }
         }
     }
+}
+
+/// Ticks on the 1 January of every 1, 2, 5, 10, ... years across `min..max`
+/// (Unix s), labelled with the year: a span of years reads in years.
+fn year_ticks(min: f64, max: f64) -> Vec<(f64, String)> {
+    let year_of = |t: f64| date_of_unix_seconds(t)[..4].parse::<i64>().unwrap_or(1970);
+    let new_year = |y: i64| {
+        hydrotwin_core::fatigue::CivilDate::parse(&format!("{y:04}-01-01"))
+            .map(|d| d.days_since_epoch() as f64 * 86_400.0)
+    };
+    let (first, last) = (year_of(min), year_of(max));
+    let step = (nice_step((last - first) as f64 / 4.0).max(1.0).round() as i64).max(1);
+    (first..=last)
+        .filter(|y| y.rem_euclid(step) == 0)
+        .filter_map(|y| new_year(y).map(|t| (t, y)))
+        .filter(|(t, _)| (min..=max).contains(t))
+        .map(|(t, y)| (t, y.to_string()))
+        .collect()
 }
 
 /// The opening `<svg>` tag with an accessible name.

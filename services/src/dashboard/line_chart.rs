@@ -34,6 +34,9 @@ pub struct ChartSeries<'a> {
     pub band: Option<(&'a [f64], &'a [f64])>,
     pub style: LineStyle,
     pub shape: Shape,
+    /// Palette index of its colour (`None`: its place among the series), so
+    /// that a projection can wear the colour of the series it continues.
+    pub colour: Option<usize>,
 }
 
 /// A horizontal line across the plot at `y`, named in the legend.
@@ -111,7 +114,7 @@ impl LineChart<'_> {
         svg.push_str(&frame.axes(&self.x_axis, &self.y_axis));
         let mut legend = Vec::new();
         for (index, series) in self.series.iter().enumerate() {
-            let c = colour(index);
+            let c = colour(series.colour.unwrap_or(index));
             if series.band.is_some() {
                 for d in band_paths(series, &frame) {
                     svg.push_str(&format!(r#"<path class="band" d="{d}" fill="{c}"/>"#));

@@ -8,7 +8,7 @@
 
 use super::asset_page::LIFE_LEGEND;
 use super::chart_frame::{Axis, TickFormat};
-use super::damage_chart::damage_chart;
+use super::damage_chart::{damage_chart, worst_projection};
 use super::escape::escape_html;
 use super::histogram_chart::{Bar, Histogram};
 use super::number_format::{MISSING, fixed, hours, percent};
@@ -143,7 +143,11 @@ pub fn report_page(view: &AssetView) -> String {
     body.push_str(&section(4, &spectrum));
     body.push_str(&section(
         5,
-        &damage_chart(&view.damage_history, Some(view.allowed_damage)),
+        &damage_chart(
+            &view.damage_history,
+            Some(view.allowed_damage),
+            worst_projection(&view.hot_spots, &view.damage_history),
+        ),
     ));
     let mut calibration = if view.unfollowed_sensors.is_empty() {
         "<p>In the last run the model follows every sensor to within its noise.</p>".to_string()

@@ -200,6 +200,7 @@ fn parameter_chart(calibrations: &[CalibrationEntry], path: &str) -> String {
             band: Some((&lower, &upper)),
             style: LineStyle::Solid,
             shape: Shape::Linear,
+            colour: None,
         }],
         references: Vec::new(),
         y_from_zero: false,
@@ -256,6 +257,7 @@ fn sensor_fit_chart(twin: &TwinView) -> String {
                 band: None,
                 style: LineStyle::Solid,
                 shape: Shape::Linear,
+                colour: None,
             })
             .collect(),
         references: vec![ReferenceLine {

@@ -1,8 +1,8 @@
 //! Chart geometry: data extremes land on the plot edges exactly, gaps and
 //! empty data never put NaN into the SVG.
 
-use crate::dashboard::chart_frame::{Axis, PLOT_BOTTOM, PLOT_LEFT, PLOT_RIGHT, PLOT_TOP, TickFormat};
-use crate::dashboard::damage_chart::damage_chart;
+use crate::dashboard::chart_frame::{Axis, PLOT_BOTTOM, PLOT_LEFT, PLOT_RIGHT, PLOT_TOP, TickFormat, colour};
+use crate::dashboard::damage_chart::{Projection, damage_chart};
 use crate::dashboard::histogram_chart::{Bar, Histogram};
 use crate::dashboard::line_chart::{ChartSeries, LineChart, LineStyle, Shape};
 use crate::dashboard::view_model::{DamageHistory, DamagePoint};
@@ -26,6 +26,7 @@ fn series<'a>(x: &'a [f64], y: &'a [f64]) -> ChartSeries<'a> {
         band: None,
         style: LineStyle::Solid,
         shape: Shape::Linear,
+        colour: None,
     }
 }
 
@@ -199,7 +200,7 @@ fn histogram_bars_span_the_plot() {
 }
 
 /// Damage is drawn in percent from 0 % with dates on the x axis; the allowed damage
-/// line appears once the worst damage reaches half of it.
+/// line appears once the worst damage reaches half of it, or with a projection.
 #[test]
 fn damage_chart_shows_dates_and_the_allowed_damage_near_the_limit() {
     let history = |damage: f64| {
@@ -217,14 +218,45 @@ fn damage_chart_shows_dates_and_the_allowed_damage_near_the_limit() {
             ],
         }]
     };
-    let far = damage_chart(&history(0.1), Some(1.0));
+    let far = damage_chart(&history(0.1), Some(1.0), None);
     assert!(far.contains("2025-01-") && far.contains("damage [%]"));
     assert!(!far.contains(r#"class="reference""#));
     assert!(
         far.contains(r#"dominant-baseline="middle">0</text>"#),
         "the damage axis starts at 0 %"
     );
-    let near = damage_chart(&history(0.6), Some(1.0));
+    let near = damage_chart(&history(0.6), Some(1.0), None);
     assert!(near.contains(r#"class="reference""#) && near.contains("allowed damage"));
-    assert!(damage_chart(&[], Some(1.0)).contains("No data"));
+    assert!(damage_chart(&[], Some(1.0), None).contains("No data"));
+    // the projection: dashed, in the hot spot's colour, to the allowed damage
+    // on the end-of-life date, which the axis then reaches
+    let projected = damage_chart(
+        &history(0.1),
+        Some(1.0),
+        Some(Projection {
+            hot_spot: "lug",
+            end_of_life_unix_s: 1_893_456_000.0,
+        }),
+    );
+    assert!(
+        projected.contains(r#"stroke-dasharray="6 4""#) && projected.contains("at today&#39;s rate to the end of life")
+    );
+    assert_eq!(
+        projected.matches(&format!(r#"stroke="{}""#, colour(0))).count(),
+        2,
+        "{projected}"
+    );
+    assert!(projected.contains(r#"class="reference""#));
+    assert!(
+        projected.contains(r#"stroke-dasharray="6 4""#) && projected.contains(" L468.00 12.00\""),
+        "the projection ends at the allowed damage on the right edge: {projected}"
+    );
+    // five years: a tick every second 1 January (1-2-5 steps of about a quarter of the span)
+    for year in ["2026", "2028", "2030"] {
+        assert!(
+            projected.contains(&format!(">{year}</text>")),
+            "a span of years ticks in years: {year}"
+        );
+    }
+    assert!(!projected.contains(">2027</text>") && !projected.contains("-07-01"));
 }
