@@ -1370,3 +1370,120 @@ fn bearer_scheme_is_case_insensitive() {
     assert_eq!(status_with(&format!("Basic {key}")), 401);
     assert_eq!(status_with("bearer ht_unknown"), 401);
 }
+
+/// A CSV of `rows` samples at 1 kHz of the cmm-lift's spool and chamber
+/// pressures (about 40 bytes a row).
+fn large_csv(rows: usize) -> Vec<u8> {
+    let mut out = String::from("time_s,spool_lift_pct,p_lift_a_bar,p_lift_b_bar\n");
+    for i in 0..rows {
+        let t = i as f64 * 1e-3;
+        out.push_str(&format!(
+            "{t:.3},{:.4},{:.5},{:.5}\n",
+            50.0 * (t * 0.7).sin(),
+            117.5 + 10.0 * (t * 1.3).sin(),
+            12.0 + (t * 2.1).cos()
+        ));
+    }
+    out.into_bytes()
+}
+
+/// The cmm-lift's file under another name with a chain of `n` more beams
+/// hanging from its lift arm (a large structure to build).
+fn large_machine(n: usize) -> Vec<u8> {
+    let base = builtin::find("cmm-lift").unwrap().text.replacen("name = \"cmm-lift\"", "name = \"big-lift\"", 1);
+    let mut out = base;
+    for i in 0..n {
+        out.push_str(&format!(
+            "\n[[structure.nodes]]\nid = \"x-{i}\"\nposition_m = [0.8, {:.4}, 0.0]\n",
+            1e-3 * (i + 1) as f64
+        ));
+    }
+    for i in 0..n {
+        let from = if i == 0 { "lift-1".to_string() } else { format!("x-{}", i - 1) };
+        out.push_str(&format!(
+            "\n[[structure.elements]]\ntype = \"beam\"\nid = \"xb-{i}\"\nnodes = [\"{from}\", \"x-{i}\"]\n\
+             section = \"lug-plate\"\naxis2 = [0.0, 0.0, 1.0]\n"
+        ));
+    }
+    out.into_bytes()
+}
+
+/// Issue 19.2: CSV parsing, validation and machine building run off the
+/// async runtime. While two 28 MB uploads and a 10 000-beam machine are
+/// taken, /healthz and a read answer as fast as when idle: their largest
+/// latency stays far below the seconds-long stall of parsing on the
+/// runtime's two threads.
+#[test]
+fn healthz_and_reads_stay_fast_during_large_uploads_and_a_machine_build() {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    use std::sync::Arc;
+    let dir = TempDir::new("runtime-free");
+    let db = dir.database();
+    let key = create_key(&db, "acme");
+    let server = Server::start(&db, &["--api-only"]);
+    let assets: Vec<String> = (0..2).map(|_| create_asset(&server, &key, "cmm-lift")).collect();
+    let csv = Arc::new(large_csv(700_000));
+    let machine = large_machine(10_000);
+    let stop = Arc::new(AtomicBool::new(false));
+    let prober = {
+        let (stop, base, key) = (stop.clone(), server.base.clone(), key.clone());
+        std::thread::spawn(move || {
+            let mut latencies = Vec::new();
+            while !stop.load(Ordering::Relaxed) {
+                for (path, auth) in [("/healthz", None), ("/api/v1/assets", Some(key.as_str()))] {
+                    let started = Instant::now();
+                    let (status, _) = call("GET", &format!("{base}{path}"), auth, None, None);
+                    assert_eq!(status, 200, "{path}");
+                    latencies.push(started.elapsed());
+                }
+                std::thread::sleep(Duration::from_millis(20));
+            }
+            latencies
+        })
+    };
+    std::thread::sleep(Duration::from_millis(300));
+    let started = Instant::now();
+    let uploads: Vec<_> = assets
+        .iter()
+        .map(|asset| {
+            let (csv, url, key) = (
+                csv.clone(),
+                format!("{}/api/v1/assets/{asset}/duty-cycles", server.base),
+                key.clone(),
+            );
+            std::thread::spawn(move || call("POST", &url, Some(&key), Some(("text/csv", csv.to_vec())), None))
+        })
+        .collect();
+    let (status, body) = call(
+        "POST",
+        &format!("{}/api/v1/machines", server.base),
+        Some(&key),
+        Some(("application/toml", machine)),
+        None,
+    );
+    assert_eq!(status, 201, "{body}");
+    for upload in uploads {
+        let (status, body) = upload.join().unwrap();
+        assert_eq!(status, 202, "{body}");
+    }
+    let busy = started.elapsed();
+    std::thread::sleep(Duration::from_millis(300));
+    stop.store(true, Ordering::Relaxed);
+    let mut latencies = prober.join().unwrap();
+    latencies.sort();
+    let ms = |d: Duration| d.as_secs_f64() * 1e3;
+    let (median, p99, max) = (
+        latencies[latencies.len() / 2],
+        latencies[latencies.len() * 99 / 100],
+        *latencies.last().unwrap(),
+    );
+    eprintln!(
+        "busy {:.0} ms; {} probes: median {:.1} ms, p99 {:.1} ms, max {:.1} ms",
+        ms(busy),
+        latencies.len(),
+        ms(median),
+        ms(p99),
+        ms(max)
+    );
+    assert!(max < Duration::from_millis(500), "max {:.1} ms", ms(max));
+}

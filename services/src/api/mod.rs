@@ -18,9 +18,17 @@ mod runs;
 mod sensors;
 mod series;
 #[cfg(test)]
+mod test_app;
+#[cfg(test)]
 mod tests_alerts;
 #[cfg(test)]
+mod tests_gaps;
+#[cfg(test)]
 mod tests_hour_meter;
+#[cfg(test)]
+mod tests_inputs;
+#[cfg(test)]
+mod tests_overlap;
 pub mod upload;
 
 use axum::Router;

@@ -11,6 +11,8 @@ mod run_artifacts;
 mod summary;
 #[cfg(test)]
 pub(crate) mod tests_life;
+#[cfg(test)]
+mod tests_wall_time;
 mod worker;
 
 pub use execute::{RunLimits, RunOutcome, execute_run};

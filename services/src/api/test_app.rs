@@ -1,0 +1,100 @@
+//! The router over a fresh SQLite store with one tenant, for the API tests
+//! that call it with `oneshot` (no jobs run unless a test starts them).
+
+use axum::body::Body;
+use axum::http::{Request, StatusCode, header};
+use serde_json::Value;
+use tower::ServiceExt;
+
+use crate::server::{AppState, UploadLimits, app_state, router};
+use crate::store::{Store, new_id};
+
+/// A router, its store and state, a key of tenant `acme`, and the
+/// directory of the database (removed on drop).
+pub struct TestApp {
+    pub router: axum::Router,
+    pub state: AppState,
+    pub store: Store,
+    pub key: String,
+    dir: std::path::PathBuf,
+}
+
+impl Drop for TestApp {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.dir);
+    }
+}
+
+impl TestApp {
+    /// A new app with the default upload limits and no workers.
+    pub async fn new() -> Self {
+        let dir = std::env::temp_dir().join(format!("hydrotwin-api-test-{}", new_id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let store = Store::open(&format!("sqlite://{}", dir.join("t.db").display()))
+            .await
+            .unwrap();
+        let (_, key) = store.create_key("acme").await.unwrap();
+        let state = app_state(store.clone(), 0, None, UploadLimits::default());
+        TestApp {
+            router: router(state.clone()),
+            state,
+            store,
+            key,
+            dir,
+        }
+    }
+
+    /// Calls `method uri` with `body` of `content_type`; the status and the JSON answer.
+    pub async fn call(&self, method: &str, uri: &str, content_type: &str, body: Vec<u8>) -> (StatusCode, Value) {
+        let request = Request::builder()
+            .method(method)
+            .uri(uri)
+            .header(header::AUTHORIZATION, format!("Bearer {}", self.key))
+            .header(header::CONTENT_TYPE, content_type)
+            .body(Body::from(body))
+            .unwrap();
+        let response = self.router.clone().oneshot(request).await.unwrap();
+        let status = response.status();
+        let bytes = axum::body::to_bytes(response.into_body(), 1 << 24).await.unwrap();
+        (status, serde_json::from_slice(&bytes).unwrap_or(Value::Null))
+    }
+
+    /// POSTs JSON.
+    pub async fn post_json(&self, uri: &str, body: &Value) -> (StatusCode, Value) {
+        self.call("POST", uri, "application/json", body.to_string().into_bytes())
+            .await
+    }
+
+    /// POSTs a CSV.
+    pub async fn post_csv(&self, uri: &str, csv: &str) -> (StatusCode, Value) {
+        self.call("POST", uri, "text/csv", csv.as_bytes().to_vec()).await
+    }
+
+    /// A new asset of `machine`; its id.
+    pub async fn asset(&self, machine: &str) -> String {
+        let (status, body) = self
+            .post_json(
+                "/api/v1/assets",
+                &serde_json::json!({"machine": machine, "serial": "SN-1", "commissioned": "2025-03-01"}),
+            )
+            .await;
+        assert_eq!(status, StatusCode::CREATED, "{body}");
+        body["id"].as_str().unwrap().to_string()
+    }
+
+    /// `(start_s, duration_s)` of the asset's stored duty cycles, in time order.
+    pub async fn duty_cycles(&self, asset: &str) -> Vec<(f64, f64)> {
+        let rows: Vec<(f64, f64)> =
+            sqlx::query_as("SELECT start_s, duration_s FROM duty_cycles WHERE asset_id = $1 ORDER BY start_s")
+                .bind(asset)
+                .fetch_all(self.store.pool())
+                .await
+                .unwrap();
+        rows
+    }
+}
+
+/// The message of an error answer.
+pub fn message(body: &Value) -> &str {
+    body["message"].as_str().unwrap_or_default()
+}
