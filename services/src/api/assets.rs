@@ -12,22 +12,58 @@ use crate::server::{ApiError, AppState};
 use crate::store::{Asset, NewAsset};
 use crate::twin::follow_machine_file;
 
-/// Checks an asset's fields; errors name the field.
+/// Longest serial number, characters.
+pub const MAX_SERIAL_CHARS: usize = 100;
+/// Commissioning years accepted.
+pub const COMMISSIONED_YEARS: std::ops::RangeInclusive<i64> = 1900..=2200;
+/// Largest prior or allowed Miner damage.
+pub const MAX_DAMAGE: f64 = 10.0;
+
+/// Checks an asset's fields; errors name the field and quote at most an
+/// excerpt of what was sent.
 async fn check(state: &AppState, tenant: &str, new: &NewAsset) -> Result<(), ApiError> {
+    let quoted = |text: &str| crate::excerpt::excerpt(text).into_owned();
     if resolve_machine(&state.store, tenant, &new.machine).await?.is_none() {
-        return Err(ApiError::invalid(format!("machine: no machine {}", new.machine)));
-    }
-    if CivilDate::parse(&new.commissioned).is_none() {
         return Err(ApiError::invalid(format!(
-            "commissioned: `{}` is not a date YYYY-MM-DD",
-            new.commissioned
+            "machine: no machine {}",
+            quoted(&new.machine)
         )));
     }
-    if !(new.prior_damage.is_finite() && new.prior_damage >= 0.0) {
-        return Err(ApiError::invalid("prior_damage: must be finite and >= 0"));
+    let serial_chars = new.serial.chars().count();
+    if new.serial.trim().is_empty() || serial_chars > MAX_SERIAL_CHARS || new.serial.chars().any(char::is_control) {
+        return Err(ApiError::invalid(format!(
+            "serial: 1 to {MAX_SERIAL_CHARS} characters without control characters, got {serial_chars} (`{}`)",
+            quoted(&new.serial)
+        )));
     }
-    if !(new.allowed_damage.is_finite() && new.allowed_damage > 0.0) {
-        return Err(ApiError::invalid("allowed_damage: must be finite and > 0"));
+    match CivilDate::parse(&new.commissioned) {
+        None => {
+            return Err(ApiError::invalid(format!(
+                "commissioned: `{}` is not a date YYYY-MM-DD",
+                quoted(&new.commissioned)
+            )));
+        }
+        Some(date) if !COMMISSIONED_YEARS.contains(&date.year) => {
+            return Err(ApiError::invalid(format!(
+                "commissioned: year {} is not between {} and {}",
+                date.year,
+                COMMISSIONED_YEARS.start(),
+                COMMISSIONED_YEARS.end()
+            )));
+        }
+        Some(_) => {}
+    }
+    if !(new.prior_damage.is_finite() && (0.0..=MAX_DAMAGE).contains(&new.prior_damage)) {
+        return Err(ApiError::invalid(format!(
+            "prior_damage: must be between 0 and {MAX_DAMAGE}, got {:e}",
+            new.prior_damage
+        )));
+    }
+    if !(new.allowed_damage.is_finite() && new.allowed_damage > 0.0 && new.allowed_damage <= MAX_DAMAGE) {
+        return Err(ApiError::invalid(format!(
+            "allowed_damage: must be > 0 and at most {MAX_DAMAGE}, got {:e}",
+            new.allowed_damage
+        )));
     }
     if !(new.hours_per_day > 0.0 && new.hours_per_day <= 24.0) {
         return Err(ApiError::invalid("hours_per_day: must be in (0, 24]"));
