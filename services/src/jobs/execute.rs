@@ -1,6 +1,6 @@
 //! One run: the machine over the stored duty cycle (`twin::run`) on a
 //! blocking thread, its series, sensor series, recording and summary
-//! stored, its fatigue counted.
+//! stored, its fatigue counted, all within the run's wall-clock limit.
 
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -18,8 +18,43 @@ use crate::twin::{asset_versions, recalibrate_if_degraded, version_format};
 /// Limits of one run.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RunLimits {
-    /// Wall-clock limit of the simulation.
+    /// Wall-clock limit of the whole run: loading, simulation, artifacts,
+    /// storing and counting (`hydrotwin serve --run-wall-time-s`).
     pub wall_time: Option<Duration>,
+}
+
+impl RunLimits {
+    /// Why a run that reached its limit while `stage` failed.
+    fn exceeded(&self, stage: &str) -> String {
+        let limit = self.wall_time.map_or(0.0, |d| d.as_secs_f64());
+        format!("the run exceeded its wall-clock limit of {limit} s while {stage}; nothing of it was kept")
+    }
+}
+
+/// The stage a run is in, for the message when its wall-clock limit ends it.
+#[derive(Debug)]
+struct Stage(std::sync::Mutex<&'static str>);
+
+impl Stage {
+    fn set(&self, stage: &'static str) {
+        if let Ok(mut s) = self.0.lock() {
+            *s = stage;
+        }
+    }
+
+    fn get(&self) -> &'static str {
+        self.0.lock().map_or("running", |s| *s)
+    }
+}
+
+/// Aborts a spawned task when dropped (also when the run's future is
+/// dropped at its wall-clock limit).
+struct AbortOnDrop(tokio::task::JoinHandle<()>);
+
+impl Drop for AbortOnDrop {
+    fn drop(&mut self) {
+        self.0.abort();
+    }
 }
 
 /// How a claimed run ended for this worker.
@@ -49,12 +84,41 @@ pub async fn execute_run(
     lease: &Lease,
     cancel: &CancelFlag,
 ) -> RunOutcome {
-    let renewal = keep_lease(store, JobTable::Runs, run_id, lease, cancel);
-    let outcome = simulate_and_store(store, run_id, limits, lease, cancel).await;
-    renewal.abort();
+    let renewal = AbortOnDrop(keep_lease(store, JobTable::Runs, run_id, lease, cancel));
+    let deadline = limits.wall_time.map(|d| Instant::now() + d);
+    let stage = Stage(std::sync::Mutex::new("loading"));
+    let attempt = simulate_and_store(store, run_id, deadline, lease, cancel, &stage);
+    let outcome = match deadline {
+        None => attempt.await,
+        Some(at) => match tokio::time::timeout_at(at.into(), attempt).await {
+            Ok(outcome) => outcome,
+            Err(_) => {
+                // the simulation stops at its next output row; open transactions roll back
+                cancel.cancel();
+                Err(Failure::WallTime)
+            }
+        },
+    };
+    drop(renewal);
+    let outcome = outcome.map_err(|e| match e {
+        Failure::WallTime => limits.exceeded(stage.get()),
+        Failure::Other(reason) => reason,
+    });
     match outcome {
-        Ok(Attempt::Finished(Finished::Done)) => RunOutcome::Done,
-        Ok(Attempt::Finished(Finished::LeaseLost)) => RunOutcome::LeaseLost,
+        Ok(Attempt::Done(counted)) => {
+            // the run is done: what follows is not part of it (nor of its limit)
+            let Counted {
+                tenant,
+                asset,
+                duty_start_s,
+                version,
+                summary,
+            } = *counted;
+            crate::alerts::evaluate_and_notify(store, &tenant, &asset, crate::api::today()).await;
+            after_run(store, &tenant, &asset, run_id, duty_start_s, version, &summary).await;
+            RunOutcome::Done
+        }
+        Ok(Attempt::LeaseLost) => RunOutcome::LeaseLost,
         Ok(Attempt::Cancelled { t_s }) => RunOutcome::Cancelled { t_s },
         Err(reason) => match store.fail_run(run_id, &lease.worker, &reason).await {
             Ok(true) => RunOutcome::Failed(reason),
@@ -69,17 +133,42 @@ pub async fn execute_run(
 
 /// How far one attempt got.
 enum Attempt {
-    Finished(Finished),
-    Cancelled { t_s: f64 },
+    /// Done and counted.
+    Done(Box<Counted>),
+    /// Not done by this worker: its lease was lost (nothing kept).
+    LeaseLost,
+    Cancelled {
+        t_s: f64,
+    },
+}
+
+/// Why an attempt failed.
+enum Failure {
+    /// The solver reached the run's wall-clock limit.
+    WallTime,
+    Other(String),
+}
+
+impl From<String> for Failure {
+    fn from(reason: String) -> Self {
+        Failure::Other(reason)
+    }
+}
+
+impl From<&str> for Failure {
+    fn from(reason: &str) -> Self {
+        Failure::Other(reason.to_string())
+    }
 }
 
 async fn simulate_and_store(
     store: &Store,
     run_id: &str,
-    limits: RunLimits,
+    deadline: Option<Instant>,
     lease: &Lease,
     cancel: &CancelFlag,
-) -> Result<Attempt, String> {
+    stage: &Stage,
+) -> Result<Attempt, Failure> {
     let db = |e: crate::store::StoreError| e.to_string();
     let mut stages = StageTimes::start();
     let run = store.run_by_id(run_id).await.map_err(db)?.ok_or("the run vanished")?;
@@ -104,7 +193,7 @@ async fn simulate_and_store(
         .await
         .map_err(db)?
     {
-        return Ok(Attempt::Finished(Finished::LeaseLost));
+        return Ok(Attempt::LeaseLost);
     }
 
     let (version_number, duty_start_s) = (version.version, duty.start_s);
@@ -117,15 +206,16 @@ async fn simulate_and_store(
     };
 
     stages.lap("load");
+    stage.set("simulating");
     let progress = Progress::default();
-    let reporter = report_progress(store, JobTable::Runs, run_id, &lease.worker, &progress);
+    let reporter = AbortOnDrop(report_progress(store, JobTable::Runs, run_id, &lease.worker, &progress));
     let fraction = progress.clone();
     let options = RunOptions {
-        wall_time_limit: limits.wall_time,
+        wall_time_limit: deadline.map(|d| d.saturating_duration_since(Instant::now())),
         cancel: Some(cancel.clone()),
         ..RunOptions::default()
     };
-    let simulated = tokio::task::spawn_blocking(move || -> Result<Result<Simulated, f64>, String> {
+    let simulated = tokio::task::spawn_blocking(move || -> Result<Result<Simulated, f64>, Failure> {
         let mut machine = Machine::from_text(&version.text, version_format(&version))
             .map_err(|e| format!("machine {} version {}: {e}", version.machine, version.version))?;
         let output = match twin::run(&mut machine, Some(&duty.duty), &options, &mut |p| {
@@ -133,7 +223,8 @@ async fn simulate_and_store(
         }) {
             Ok(output) => output,
             Err(RunError::Cancelled { t_s }) => return Ok(Err(t_s)),
-            Err(e) => return Err(e.to_string()),
+            Err(RunError::WallTimeExceeded { .. }) => return Err(Failure::WallTime),
+            Err(e) => return Err(e.to_string().into()),
         };
         Ok(Ok(Simulated {
             machine,
@@ -142,14 +233,15 @@ async fn simulate_and_store(
         }))
     })
     .await;
-    reporter.abort();
+    drop(reporter);
     let Simulated { machine, duty, output } = match simulated {
         Ok(Ok(Ok(result))) => result,
         Ok(Ok(Err(t_s))) => return Ok(Attempt::Cancelled { t_s }),
-        Ok(Err(reason)) => return Err(reason),
-        Err(join) => return Err(format!("the simulation stopped unexpectedly: {join}")),
+        Ok(Err(failure)) => return Err(failure),
+        Err(join) => return Err(format!("the simulation stopped unexpectedly: {join}").into()),
     };
     stages.lap("simulate");
+    stage.set("storing its output");
     // the recording and sensor series are built on a blocking thread while
     // the stress series and summary are stored
     let artifacts = {
@@ -169,24 +261,42 @@ async fn simulate_and_store(
     let text = serde_json::to_string(&summary).map_err(|e| e.to_string())?;
     stages.lap("summary");
     if !store.put_run_output(run_id, lease, &series, &text).await.map_err(db)? {
-        return Ok(Attempt::Finished(Finished::LeaseLost));
+        return Ok(Attempt::LeaseLost);
     }
     stages.lap("store_output");
+    stage.set("building its recording");
     let (artifacts, built_in) = artifacts
         .await
         .map_err(|join| format!("the recording of the run stopped unexpectedly: {join}"))?;
     stages.lap("artifacts_wait");
     stages.record("artifacts_build_overlapped", built_in);
+    stage.set("storing its recording");
     artifacts.store(store, run_id).await.map_err(db)?;
     stages.lap("store_artifacts");
+    stage.set("counting its fatigue");
     let finished = count_and_finish(store, &asset, run_id, lease, &mut summary).await;
     stages.lap("count_finish");
-    if matches!(finished, Ok(Finished::Done)) {
-        crate::alerts::evaluate_and_notify(store, &tenant, &asset, crate::api::today()).await;
-        after_run(store, &tenant, &asset, run_id, duty_start_s, version_number, &summary).await;
-    }
     stages.log(run_id);
-    finished.map(Attempt::Finished)
+    match finished.map_err(Failure::Other)? {
+        Finished::Done => Ok(Attempt::Done(Box::new(Counted {
+            tenant,
+            asset,
+            duty_start_s,
+            version: version_number,
+            summary,
+        }))),
+        Finished::LeaseLost => Ok(Attempt::LeaseLost),
+    }
+}
+
+/// A run done and counted: what the steps after it (alerts, a newer
+/// version, a recalibration) need.
+struct Counted {
+    tenant: String,
+    asset: Asset,
+    duty_start_s: f64,
+    version: i64,
+    summary: RunSummary,
 }
 
 /// After a run is done: queues it again when a version made while it ran

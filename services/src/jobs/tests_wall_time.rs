@@ -59,7 +59,14 @@ async fn the_wall_time_limit_bounds_the_stores_part_of_a_run() {
     });
     let limit = Duration::from_secs(2);
     let started = Instant::now();
-    let outcome = execute_run(&store, &run, RunLimits { wall_time: Some(limit) }, &lease, &CancelFlag::new()).await;
+    let outcome = execute_run(
+        &store,
+        &run,
+        RunLimits { wall_time: Some(limit) },
+        &lease,
+        &CancelFlag::new(),
+    )
+    .await;
     held.await.unwrap();
     let RunOutcome::Failed(reason) = outcome else {
         panic!("{outcome:?} after {:?}", started.elapsed());

@@ -13,7 +13,7 @@
 
 use std::time::Duration;
 
-use sqlx::{AnyConnection, Row};
+use sqlx::{AnyConnection, AssertSqlSafe, Row};
 
 use super::{Backend, Store, StoreError, now_ms};
 
@@ -190,9 +190,33 @@ impl Store {
         Ok(())
     }
 
-    /// Marks a run `worker` holds failed with the reason; false when it no longer holds it.
+    /// Marks a run `worker` holds failed with the reason and drops what its
+    /// attempt stored (series, sensor series, recording, summary), in one
+    /// transaction; false (and nothing changed) when it no longer holds it.
     pub async fn fail_run(&self, id: &str, worker: &str, reason: &str) -> Result<bool, StoreError> {
-        self.fail_job(JobTable::Runs, id, worker, reason).await
+        let mut tx = self.pool.begin().await?;
+        let done = sqlx::query(
+            "UPDATE runs SET status = 'failed', reason = $1, finished_ms = $2, lease_expires_ms = NULL, \
+             summary = NULL WHERE id = $3 AND status = 'running' AND claimed_by = $4",
+        )
+        .bind(reason)
+        .bind(now_ms())
+        .bind(id)
+        .bind(worker)
+        .execute(&mut *tx)
+        .await?;
+        if done.rows_affected() != 1 {
+            tx.rollback().await?;
+            return Ok(false);
+        }
+        for table in ["series_chunks", "run_recordings"] {
+            sqlx::query(AssertSqlSafe(format!("DELETE FROM {table} WHERE run_id = $1")))
+                .bind(id)
+                .execute(&mut *tx)
+                .await?;
+        }
+        tx.commit().await?;
+        Ok(true)
     }
 
     /// Marks a job of `table` that `worker` holds failed with the reason;
