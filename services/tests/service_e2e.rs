@@ -1390,7 +1390,10 @@ fn large_csv(rows: usize) -> Vec<u8> {
 /// The cmm-lift's file under another name with a chain of `n` more beams
 /// hanging from its lift arm (a large structure to build).
 fn large_machine(n: usize) -> Vec<u8> {
-    let base = builtin::find("cmm-lift").unwrap().text.replacen("name = \"cmm-lift\"", "name = \"big-lift\"", 1);
+    let base = builtin::find("cmm-lift")
+        .unwrap()
+        .text
+        .replacen("name = \"cmm-lift\"", "name = \"big-lift\"", 1);
     let mut out = base;
     for i in 0..n {
         out.push_str(&format!(
@@ -1399,7 +1402,11 @@ fn large_machine(n: usize) -> Vec<u8> {
         ));
     }
     for i in 0..n {
-        let from = if i == 0 { "lift-1".to_string() } else { format!("x-{}", i - 1) };
+        let from = if i == 0 {
+            "lift-1".to_string()
+        } else {
+            format!("x-{}", i - 1)
+        };
         out.push_str(&format!(
             "\n[[structure.elements]]\ntype = \"beam\"\nid = \"xb-{i}\"\nnodes = [\"{from}\", \"x-{i}\"]\n\
              section = \"lug-plate\"\naxis2 = [0.0, 0.0, 1.0]\n"
@@ -1409,21 +1416,21 @@ fn large_machine(n: usize) -> Vec<u8> {
 }
 
 /// Issue 19.2: CSV parsing, validation and machine building run off the
-/// async runtime. While two 28 MB uploads and a 10 000-beam machine are
+/// async runtime. While two 28 MB uploads and a 20 000-beam machine are
 /// taken, /healthz and a read answer as fast as when idle: their largest
 /// latency stays far below the seconds-long stall of parsing on the
 /// runtime's two threads.
 #[test]
 fn healthz_and_reads_stay_fast_during_large_uploads_and_a_machine_build() {
-    use std::sync::atomic::{AtomicBool, Ordering};
     use std::sync::Arc;
+    use std::sync::atomic::{AtomicBool, Ordering};
     let dir = TempDir::new("runtime-free");
     let db = dir.database();
     let key = create_key(&db, "acme");
     let server = Server::start(&db, &["--api-only"]);
     let assets: Vec<String> = (0..2).map(|_| create_asset(&server, &key, "cmm-lift")).collect();
     let csv = Arc::new(large_csv(700_000));
-    let machine = large_machine(10_000);
+    let machine = large_machine(20_000);
     let stop = Arc::new(AtomicBool::new(false));
     let prober = {
         let (stop, base, key) = (stop.clone(), server.base.clone(), key.clone());

@@ -1,4 +1,7 @@
-//! POST /api/v1/assets/{id}/duty-cycles: telemetry in, a queued run out.
+//! POST /api/v1/assets/{id}/duty-cycles: telemetry in, queued runs out. The
+//! body is parsed, checked against the asset's machine and the limits, and
+//! split where its samples stop, all off the async runtime; then placed on
+//! the asset's timeline (an overlap is a 409 unless `replace=true`).
 
 use axum::Json;
 use axum::body::Bytes;
@@ -6,35 +9,103 @@ use axum::extract::{Path, Query, State};
 use axum::http::{HeaderMap, StatusCode};
 use serde::{Deserialize, Serialize};
 
-use super::upload::{parse_csv, parse_json, validate};
-use crate::machine_source::resolve_machine;
+use super::upload::{ParsedUpload, parse_csv, parse_json, split, validate};
+use crate::machine_source::{MachineText, resolve_machine};
 use crate::server::auth::Authed;
-use crate::server::{ApiError, AppState};
-use crate::store::{Idempotency, NewDutyCycle, now_ms, sha256_hex_of};
+use crate::server::{ApiError, AppState, UploadLimits};
+use crate::store::{Idempotency, NewUpload, StoredChannels, TimelineEntry, UploadSegment, sha256_hex_of};
+use crate::telemetry::check_epoch_span;
 
 /// Query of an upload.
 #[derive(Clone, Debug, Default, Deserialize, utoipa::IntoParams)]
 pub struct UploadQuery {
-    /// Start of the first sample, epoch s (CSV with `time_s`; default: the upload time).
+    /// Start of the first sample, epoch s, 1970..2200 (CSV with `time_s`;
+    /// default: the end of the asset's timeline, i.e. the upload time or
+    /// after the asset's latest duty cycle).
     pub start_s: Option<f64>,
+    /// Replace the duty cycles this one overlaps (their runs and damage are
+    /// removed and the asset's fatigue recounted) instead of answering 409.
+    #[serde(default)]
+    pub replace: bool,
+    /// Accept telemetry that drives none of the machine's inputs (they run
+    /// the machine's own scenario) instead of answering 422.
+    #[serde(default)]
+    pub scenario: bool,
 }
 
 /// The answer to an accepted upload.
 #[derive(Clone, Debug, Serialize, Deserialize, utoipa::ToSchema)]
 pub struct Accepted {
+    /// The run of the first duty cycle.
     pub run_id: String,
     /// False when the Idempotency-Key was seen before with the same asset and
-    /// body (the earlier run is returned; another asset or body is a 422).
+    /// body (the earlier runs are returned; another asset or body is a 422).
     pub created: bool,
+    /// Every duty cycle of the upload (one per stretch of samples between
+    /// gaps longer than the limit) and its run, in time order.
+    pub runs: Vec<TimelineEntry>,
+    /// The duty cycles it replaced (with `replace=true`), now removed.
+    pub replaced: Vec<TimelineEntry>,
 }
 
 /// Longest Idempotency-Key, characters.
 const MAX_IDEMPOTENCY_KEY: usize = 200;
 
+/// The body's format.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum BodyFormat {
+    Csv,
+    Json,
+}
+
+/// An upload parsed, checked and split, ready to store.
+struct Prepared {
+    /// Epoch s of the first sample, when the data or the caller says.
+    start_s: Option<f64>,
+    segments: Vec<UploadSegment>,
+    body_sha256: String,
+}
+
+/// The CPU-bound part of an upload: parse, check, split, encode, hash.
+fn prepare(
+    body: &[u8],
+    format: BodyFormat,
+    machine: &MachineText,
+    limits: &UploadLimits,
+    query: &UploadQuery,
+) -> Result<Prepared, String> {
+    let parsed: ParsedUpload = match format {
+        BodyFormat::Csv => parse_csv(body)?,
+        BodyFormat::Json => parse_json(body)?,
+    };
+    let machine = machine.build()?;
+    validate(&parsed.duty, &machine, limits, query.scenario)?;
+    let start_s = parsed.start_s.or(query.start_s);
+    if let Some(start) = start_s {
+        let span = parsed.duty.end_time().unwrap_or(0.0);
+        check_epoch_span(start, span).map_err(|e| format!("start_s: {e}"))?;
+    }
+    let segments = split(&parsed, &machine, limits, query.scenario)?
+        .iter()
+        .map(|s| {
+            Ok(UploadSegment {
+                offset_s: s.offset_s,
+                duration_s: s.duty.end_time().unwrap_or(0.0),
+                channels_json: StoredChannels::json_of(&s.duty).map_err(|e| e.to_string())?,
+            })
+        })
+        .collect::<Result<Vec<_>, String>>()?;
+    Ok(Prepared {
+        start_s,
+        segments,
+        body_sha256: sha256_hex_of(body),
+    })
+}
+
 #[utoipa::path(post, path = "/api/v1/assets/{id}/duty-cycles", params(("id" = String, Path), UploadQuery),
     request_body(content = String, description = "CSV (text/csv) or JSON columns (application/json)"),
     responses((status = 202, body = Accepted), (status = 422, body = crate::server::ErrorBody),
-        (status = 404, body = crate::server::ErrorBody)))]
+        (status = 404, body = crate::server::ErrorBody), (status = 409, body = crate::server::ErrorBody)))]
 pub async fn upload(
     State(state): State<AppState>,
     Authed(tenant): Authed,
@@ -65,60 +136,67 @@ pub async fn upload(
         .get(axum::http::header::CONTENT_TYPE)
         .and_then(|v| v.to_str().ok())
         .unwrap_or("text/csv");
-    let parsed = if content_type.starts_with("application/json") {
-        parse_json(&body)
+    let format = if content_type.starts_with("application/json") {
+        BodyFormat::Json
     } else if content_type.starts_with("text/csv") || content_type.starts_with("text/plain") {
-        parse_csv(&body)
+        BodyFormat::Csv
     } else {
         return Err(ApiError::new(
             StatusCode::UNSUPPORTED_MEDIA_TYPE,
             "unsupported_media_type",
             format!("Content-Type {content_type}: send text/csv or application/json"),
         ));
-    }
-    .map_err(ApiError::invalid)?;
-    let parsed_after = received.elapsed();
-    let machine_text = resolve_machine(&state.store, &tenant.id, &asset.fields.machine)
+    };
+    let machine = resolve_machine(&state.store, &tenant.id, &asset.fields.machine)
         .await?
         .ok_or_else(|| ApiError::invalid(format!("asset {id}: machine {} is not known", asset.fields.machine)))?;
-    let duty = parsed.duty;
     let limits = state.limits;
-    let duty = tokio::task::spawn_blocking(move || -> Result<_, String> {
-        let machine = machine_text.build()?;
-        validate(&duty, &machine, &limits)?;
-        Ok(duty)
-    })
-    .await
-    .map_err(ApiError::internal)?
-    .map_err(ApiError::invalid)?;
-    let validated_after = received.elapsed();
-    let start_s = parsed.start_s.or(query.start_s).unwrap_or(now_ms() as f64 * 1e-3);
-    if !start_s.is_finite() {
-        return Err(ApiError::invalid("start_s: not finite"));
-    }
-    let body_sha256 = sha256_hex_of(&body);
-    let (run_id, created) = state
-        .store
-        .accept_duty_cycle(&NewDutyCycle {
+    let prepared = {
+        let query = query.clone();
+        state
+            .cpu
+            .run(move || prepare(&body, format, &machine, &limits, &query))
+            .await?
+            .map_err(ApiError::invalid)?
+    };
+    let prepared_after = received.elapsed();
+    let accepted = crate::jobs::accept_upload(
+        &state.store,
+        &NewUpload {
             tenant: &tenant.id,
             asset: &asset.id,
-            start_s,
-            duty: &duty,
+            start_s: prepared.start_s,
+            segments: &prepared.segments,
             idempotency: key.as_deref().map(|key| Idempotency {
                 key,
-                body_sha256: &body_sha256,
+                body_sha256: &prepared.body_sha256,
             }),
-        })
-        .await?;
-    if created {
+            replace: query.replace,
+        },
+    )
+    .await?;
+    if accepted.created {
         state.jobs.wake();
     }
+    let first = accepted
+        .runs
+        .first()
+        .ok_or_else(|| ApiError::internal("an upload without runs"))?;
     tracing::debug!(
-        run = %run_id,
-        parse_ms = parsed_after.as_secs_f64() * 1e3,
-        validate_ms = (validated_after - parsed_after).as_secs_f64() * 1e3,
-        store_ms = (received.elapsed() - validated_after).as_secs_f64() * 1e3,
-        "duty cycle accepted"
+        run = %first.run_id,
+        duty_cycles = accepted.runs.len(),
+        replaced = accepted.replaced.len(),
+        prepare_ms = prepared_after.as_secs_f64() * 1e3,
+        store_ms = (received.elapsed() - prepared_after).as_secs_f64() * 1e3,
+        "upload accepted"
     );
-    Ok((StatusCode::ACCEPTED, Json(Accepted { run_id, created })))
+    Ok((
+        StatusCode::ACCEPTED,
+        Json(Accepted {
+            run_id: first.run_id.clone(),
+            created: accepted.created,
+            runs: accepted.runs,
+            replaced: accepted.replaced,
+        }),
+    ))
 }

@@ -94,7 +94,15 @@ pub async fn upload(
     } else {
         Format::sniff(text)
     };
-    let machine = Machine::from_text(text, format).map_err(|e| ApiError::invalid(format!("machine file: {e}")))?;
+    // building a large machine takes seconds: off the runtime
+    let machine = {
+        let text = text.to_string();
+        state
+            .cpu
+            .run(move || Machine::from_text(&text, format))
+            .await?
+            .map_err(|e| ApiError::invalid(format!("machine file: {e}")))?
+    };
     let name = machine.description.name.clone();
     if builtin::find(&name).is_some() {
         return Err(ApiError::new(
@@ -130,6 +138,11 @@ pub async fn get_one(
     let m = resolve_machine(&state.store, &tenant.id, &name)
         .await?
         .ok_or_else(|| ApiError::not_found(format!("machine {name}")))?;
-    let machine = m.build().map_err(ApiError::internal)?;
+    let built = m.clone();
+    let machine = state
+        .cpu
+        .run(move || built.build())
+        .await?
+        .map_err(ApiError::internal)?;
     Ok(Json(detail(&m.name, m.builtin, m.format, &m.text, &machine)))
 }

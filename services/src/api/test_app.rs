@@ -6,14 +6,13 @@ use axum::http::{Request, StatusCode, header};
 use serde_json::Value;
 use tower::ServiceExt;
 
-use crate::server::{AppState, UploadLimits, app_state, router};
+use crate::server::{UploadLimits, app_state, router};
 use crate::store::{Store, new_id};
 
-/// A router, its store and state, a key of tenant `acme`, and the
+/// A router, its store, a key of tenant `acme`, and the
 /// directory of the database (removed on drop).
 pub struct TestApp {
     pub router: axum::Router,
-    pub state: AppState,
     pub store: Store,
     pub key: String,
     dir: std::path::PathBuf,
@@ -36,8 +35,7 @@ impl TestApp {
         let (_, key) = store.create_key("acme").await.unwrap();
         let state = app_state(store.clone(), 0, None, UploadLimits::default());
         TestApp {
-            router: router(state.clone()),
-            state,
+            router: router(state),
             store,
             key,
             dir,

@@ -39,7 +39,11 @@ async fn a_long_gap_splits_the_duty_cycle_and_bounds_the_simulated_time() {
         .fetch_one(app.store.pool())
         .await
         .unwrap();
-    assert!(bytes < 4 * csv.len() as i64, "{bytes} bytes stored for {} received", csv.len());
+    assert!(
+        bytes < 4 * csv.len() as i64,
+        "{bytes} bytes stored for {} received",
+        csv.len()
+    );
 }
 
 /// Epoch times in milliseconds (`t` = 1767592800000, ...) are not 55 000
@@ -51,9 +55,7 @@ async fn epoch_milliseconds_are_refused_naming_the_line() {
     let csv: String = std::iter::once("t,spool_lift_pct\n".to_string())
         .chain((0..50).map(|i| format!("{},{}\n", 1_767_592_800_000_i64 + 10 * i, i % 7)))
         .collect();
-    let (status, body) = app
-        .post_csv(&format!("/api/v1/assets/{asset}/duty-cycles"), &csv)
-        .await;
+    let (status, body) = app.post_csv(&format!("/api/v1/assets/{asset}/duty-cycles"), &csv).await;
     assert_eq!(status, StatusCode::UNPROCESSABLE_ENTITY, "{body}");
     let m = message(&body);
     assert!(
@@ -75,9 +77,7 @@ async fn a_lone_sample_between_gaps_is_refused_naming_its_line() {
         rows(100.0, 1),
         rows(200.0, 10)
     );
-    let (status, body) = app
-        .post_csv(&format!("/api/v1/assets/{asset}/duty-cycles"), &csv)
-        .await;
+    let (status, body) = app.post_csv(&format!("/api/v1/assets/{asset}/duty-cycles"), &csv).await;
     assert_eq!(status, StatusCode::UNPROCESSABLE_ENTITY, "{body}");
     let m = message(&body);
     assert!(m.contains("line 12") && m.contains("gap"), "{m}");

@@ -14,7 +14,9 @@ use crate::jobs::{RunLimits, RunOutcome, execute_run};
 use crate::store::Lease;
 
 fn data(name: &str) -> String {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/data").join(name);
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../tests/data")
+        .join(name);
     std::fs::read_to_string(path).unwrap()
 }
 
@@ -33,7 +35,14 @@ fn shifted(csv: &str, offset_s: f64) -> String {
 async fn process(app: &TestApp, run: &str) {
     let lease = Lease::for_this_process(Duration::from_secs(300));
     assert!(app.store.claim_run(run, &lease).await.unwrap());
-    let outcome = execute_run(&app.store, run, RunLimits { wall_time: None }, &lease, &CancelFlag::new()).await;
+    let outcome = execute_run(
+        &app.store,
+        run,
+        RunLimits { wall_time: None },
+        &lease,
+        &CancelFlag::new(),
+    )
+    .await;
     assert_eq!(outcome, RunOutcome::Done);
 }
 
@@ -115,7 +124,12 @@ async fn replace_removes_the_old_run_and_recounts_the_asset_in_order() {
     assert_eq!(status, StatusCode::ACCEPTED, "{again}");
     assert_eq!(again["replaced"][0]["run_id"], a["run_id"], "{again}");
     let (status, _) = app
-        .call("GET", &format!("/api/v1/runs/{}", run_id(&a)), "application/json", Vec::new())
+        .call(
+            "GET",
+            &format!("/api/v1/runs/{}", run_id(&a)),
+            "application/json",
+            Vec::new(),
+        )
         .await;
     assert_eq!(status, StatusCode::NOT_FOUND);
     assert_eq!(app.duty_cycles(&asset).await.len(), 2);

@@ -1,16 +1,17 @@
 //! Duty-cycle uploads: CSV (header row of channel names with units; the first
 //! column `time_s`, s from the start, or `t`, epoch s) or JSON columns, checked
-//! against the machine and the limits before anything is stored.
+//! against the machine and the limits before anything is stored, and split
+//! where the samples stop for longer than the gap limit.
 
 use std::collections::BTreeMap;
 
 use hydrotwin_core::machine::Machine;
 use hydrotwin_core::twin::{Channel, DutyCycle, RunError};
-use serde::Deserialize;
+use serde::{Deserialize, Deserializer};
 
-use crate::excerpt::excerpt;
+use crate::excerpt::{excerpt, excerpt_list};
 use crate::server::UploadLimits;
-use crate::telemetry::{DutyCycleFile, read_table};
+use crate::telemetry::{DutyCycleFile, Segment, check_epoch_span, read_table, split_at_gaps};
 
 /// A JSON duty cycle: times and one array per channel (`null` = missing sample).
 #[derive(Clone, Debug, Deserialize, utoipa::ToSchema)]
@@ -19,8 +20,35 @@ pub struct JsonDutyCycle {
     pub start_s: Option<f64>,
     /// Times from the start, s.
     pub time_s: Vec<f64>,
-    /// Channel name (with unit suffix) -> values.
+    /// Channel name (with unit suffix) -> values; a name given twice is an error.
+    #[serde(deserialize_with = "unique_channels")]
     pub channels: BTreeMap<String, Vec<Option<f64>>>,
+}
+
+/// The channels of a JSON duty cycle, refusing a name given twice (a plain
+/// map would keep the last one silently).
+fn unique_channels<'de, D: Deserializer<'de>>(d: D) -> Result<BTreeMap<String, Vec<Option<f64>>>, D::Error> {
+    struct Unique;
+    impl<'de> serde::de::Visitor<'de> for Unique {
+        type Value = BTreeMap<String, Vec<Option<f64>>>;
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("an object of channel name -> array of numbers or null")
+        }
+        fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
+            let mut out = BTreeMap::new();
+            while let Some((name, values)) = map.next_entry::<String, Vec<Option<f64>>>()? {
+                if out.contains_key(&name) {
+                    return Err(serde::de::Error::custom(format!(
+                        "duplicate channel \"{}\"",
+                        excerpt(&name)
+                    )));
+                }
+                out.insert(name, values);
+            }
+            Ok(out)
+        }
+    }
+    d.deserialize_map(Unique)
 }
 
 /// A parsed upload: when it started (epoch s, if the data says) and the channels.
@@ -28,21 +56,55 @@ pub struct JsonDutyCycle {
 pub struct ParsedUpload {
     pub start_s: Option<f64>,
     pub duty: DutyCycle,
+    /// File line of every sample (CSV); empty for JSON.
+    pub lines: Vec<u64>,
 }
 
-/// Parses a CSV upload.
+impl ParsedUpload {
+    /// Where sample `k` is in the upload: `line N` of a CSV, else `sample k`.
+    pub fn place(&self, k: usize) -> String {
+        match self.lines.get(k) {
+            Some(line) => format!("line {line}"),
+            None => format!("sample {k}"),
+        }
+    }
+}
+
+/// Parses a CSV upload: column names unique; epoch times `t` within
+/// 1970..2200 (the error names the line and says when they look like
+/// milliseconds).
 pub fn parse_csv(body: &[u8]) -> Result<ParsedUpload, String> {
     let table = read_table(body, "upload").map_err(|e| e.to_string())?;
+    for (j, name) in table.columns.iter().enumerate() {
+        if let Some(i) = table.columns[..j].iter().position(|c| c == name) {
+            return Err(format!(
+                "upload: line 1, columns {} and {}: both are named \"{}\" (each channel once)",
+                i + 1,
+                j + 1,
+                excerpt(name)
+            ));
+        }
+    }
     let epoch = table.columns.first().is_some_and(|c| c == "t");
     let first = table.samples.first().and_then(|c| c.first().copied().flatten());
+    let lines = table.lines.clone();
+    if epoch
+        && let Some(times) = table.samples.first()
+        && let (Some(Some(t0)), Some(Some(t1))) = (times.first(), times.last())
+    {
+        check_epoch_span(*t0, 0.0).map_err(|e| format!("upload: line {}, column \"t\": {e}", lines[0]))?;
+        check_epoch_span(*t1, 0.0)
+            .map_err(|e| format!("upload: line {}, column \"t\": {e}", lines[lines.len() - 1]))?;
+    }
     let file = DutyCycleFile::from_table(table).map_err(|e| e.to_string())?;
     Ok(ParsedUpload {
         start_s: if epoch { first } else { None },
         duty: file.duty,
+        lines,
     })
 }
 
-/// Parses a JSON upload.
+/// Parses a JSON upload (a channel named twice is an error).
 pub fn parse_json(body: &[u8]) -> Result<ParsedUpload, String> {
     let json: JsonDutyCycle = serde_json::from_slice(body).map_err(|e| json_error(&e))?;
     Ok(ParsedUpload {
@@ -58,6 +120,7 @@ pub fn parse_json(body: &[u8]) -> Result<ParsedUpload, String> {
                 })
                 .collect(),
         },
+        lines: Vec::new(),
     })
 }
 
@@ -70,10 +133,17 @@ fn json_error(e: &serde_json::Error) -> String {
     format!("JSON: line {}, column {}: {}", e.line(), e.column(), excerpt(what))
 }
 
+/// The channels of `machine` that drive an input.
+fn driving_channels(machine: &Machine) -> Vec<&str> {
+    machine.inputs.iter().filter_map(|i| i.channel.as_deref()).collect()
+}
+
 /// Checks a duty cycle before it is stored: times finite and increasing,
 /// values finite (gaps allowed), every channel known to the machine (an input
-/// it drives or a sensor it is compared with), rate, length and duration limits.
-pub fn validate(duty: &DutyCycle, machine: &Machine, limits: &UploadLimits) -> Result<(), String> {
+/// it drives or a sensor it is compared with), at least one channel driving
+/// an input unless `scenario` (the caller asks for the machine's own
+/// scenario for the inputs no channel drives), rate and length limits.
+pub fn validate(duty: &DutyCycle, machine: &Machine, limits: &UploadLimits, scenario: bool) -> Result<(), String> {
     duty.check().map_err(|e| match e {
         RunError::Input {
             channel,
@@ -94,13 +164,6 @@ pub fn validate(duty: &DutyCycle, machine: &Machine, limits: &UploadLimits) -> R
     if n > limits.max_samples {
         return Err(format!("{n} samples, more than the limit of {}", limits.max_samples));
     }
-    let duration = duty.time_s[n - 1] - duty.time_s[0];
-    if duration > limits.max_duration_s {
-        return Err(format!(
-            "duration {duration} s exceeds the limit of {} s",
-            limits.max_duration_s
-        ));
-    }
     let min_step = 1.0 / limits.max_rate_hz;
     if let Some(i) = duty
         .time_s
@@ -120,7 +183,8 @@ pub fn validate(duty: &DutyCycle, machine: &Machine, limits: &UploadLimits) -> R
             duty.time_s[0]
         ));
     }
-    let mut known: Vec<&str> = machine.inputs.iter().filter_map(|i| i.channel.as_deref()).collect();
+    let driving = driving_channels(machine);
+    let mut known = driving.clone();
     known.extend(machine.sensors.iter().map(|s| s.channel.as_str()));
     for c in &duty.channels {
         if !known.contains(&c.name.as_str()) {
@@ -142,7 +206,57 @@ pub fn validate(duty: &DutyCycle, machine: &Machine, limits: &UploadLimits) -> R
             known.join(", ")
         ));
     }
+    if !scenario && !duty.channels.iter().any(|c| driving.contains(&c.name.as_str())) {
+        return Err(no_driving_channel(machine, duty, "the duty cycle"));
+    }
     Ok(())
+}
+
+/// The error of telemetry that drives no input of `machine`.
+fn no_driving_channel(machine: &Machine, duty: &DutyCycle, what: &str) -> String {
+    let names: Vec<&str> = duty.channels.iter().map(|c| c.name.as_str()).collect();
+    format!(
+        "no channel drives an input of machine {}: {what} has only {} (channels that drive inputs: {}); \
+         add ?scenario=true to run the machine's own scenario for its inputs",
+        machine.description.name,
+        excerpt_list(&names),
+        driving_channels(machine).join(", ")
+    )
+}
+
+/// Splits a validated upload where its samples stop for longer than
+/// `limits.max_gap_s` ([`split_at_gaps`]); in each stretch a channel
+/// without samples is left out, and a stretch that then drives no input
+/// (unless `scenario`) is an error naming its first line. The stretches
+/// together may last at most `limits.max_duration_s`.
+pub fn split(
+    parsed: &ParsedUpload,
+    machine: &Machine,
+    limits: &UploadLimits,
+    scenario: bool,
+) -> Result<Vec<Segment>, String> {
+    let mut segments = split_at_gaps(&parsed.duty, limits.max_gap_s, limits.max_segments)
+        .map_err(|e| format!("{}: {e}", parsed.place(e.sample())))?;
+    let driving = driving_channels(machine);
+    for s in &mut segments {
+        s.duty.channels.retain(|c| c.values.iter().any(|v| !v.is_nan()));
+        if !scenario && !s.duty.channels.iter().any(|c| driving.contains(&c.name.as_str())) {
+            let what = format!("the stretch from {}", parsed.place(s.first));
+            return Err(format!(
+                "{}: {}",
+                parsed.place(s.first),
+                no_driving_channel(machine, &s.duty, &what)
+            ));
+        }
+    }
+    let total: f64 = segments.iter().map(|s| s.duty.end_time().unwrap_or(0.0)).sum();
+    if total > limits.max_duration_s {
+        return Err(format!(
+            "duration {total} s exceeds the limit of {} s",
+            limits.max_duration_s
+        ));
+    }
+    Ok(segments)
 }
 
 #[cfg(test)]
@@ -161,20 +275,20 @@ mod tests {
         let m = cmm();
         let limits = UploadLimits::default();
         let ok = parse_csv(b"time_s,spool_lift_pct\n0,0\n0.01,10\n0.02,20\n").unwrap();
-        validate(&ok.duty, &m, &limits).unwrap();
+        validate(&ok.duty, &m, &limits, false).unwrap();
         let back = parse_csv(b"time_s,spool_lift_pct\n0,0\n0.02,10\n0.01,20\n").unwrap_err();
         assert!(
             back.contains("line 4") && back.contains("time does not increase"),
             "{back}"
         );
         let unknown = parse_csv(b"time_s,flux_capacitor_pct\n0,0\n0.01,1\n").unwrap();
-        let e = validate(&unknown.duty, &m, &limits).unwrap_err();
+        let e = validate(&unknown.duty, &m, &limits, false).unwrap_err();
         assert!(
             e.contains("flux_capacitor_pct") && e.contains("no input or sensor"),
             "{e}"
         );
         let fast = parse_csv(b"time_s,spool_lift_pct\n0,0\n0.0001,10\n").unwrap();
-        let e = validate(&fast.duty, &m, &limits).unwrap_err();
+        let e = validate(&fast.duty, &m, &limits, false).unwrap_err();
         assert!(e.contains("1000 Hz"), "{e}");
         let inf = parse_csv(b"time_s,spool_lift_pct\n0,0\n0.01,inf\n").unwrap_err();
         assert!(inf.contains("line 3") && inf.contains("not a number"), "{inf}");
@@ -193,7 +307,7 @@ mod tests {
         let name = "n".repeat(100_000);
         let json = format!(r#"{{"time_s":[0,0.5],"channels":{{"{name}":[0,1]}}}}"#);
         let parsed = parse_json(json.as_bytes()).unwrap();
-        let e = validate(&parsed.duty, &cmm(), &UploadLimits::default()).unwrap_err();
+        let e = validate(&parsed.duty, &cmm(), &UploadLimits::default(), false).unwrap_err();
         assert!(e.len() < 600 && e.contains("no input or sensor"), "{e}");
     }
 
@@ -205,6 +319,6 @@ mod tests {
         assert_eq!(csv.duty.time_s, vec![0.0, 0.5]);
         let json = parse_json(br#"{"time_s":[0,0.5,1],"channels":{"spool_lift_pct":[0,null,3]}}"#).unwrap();
         assert!(json.duty.channels[0].values[1].is_nan());
-        validate(&json.duty, &cmm(), &UploadLimits::default()).unwrap();
+        validate(&json.duty, &cmm(), &UploadLimits::default(), false).unwrap();
     }
 }

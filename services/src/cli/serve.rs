@@ -35,6 +35,11 @@ pub struct ServeArgs {
     /// Largest request body, bytes.
     #[arg(long, default_value_t = 32 * 1024 * 1024)]
     pub max_body_bytes: usize,
+    /// Longest time between two samples of one duty cycle, s: an upload is
+    /// split into duty cycles where its samples stop for longer (the machine
+    /// was off; that time is not simulated).
+    #[arg(long, default_value_t = 5.0)]
+    pub max_gap_s: f64,
 }
 
 pub fn run(args: &ServeArgs) -> anyhow::Result<String> {
@@ -52,6 +57,9 @@ pub fn run(args: &ServeArgs) -> anyhow::Result<String> {
     if !(args.lease_s.is_finite() && args.lease_s >= 0.01 && args.lease_s <= 86_400.0) {
         anyhow::bail!("--lease-s must be between 0.01 and 86400 s");
     }
+    if !(args.max_gap_s.is_finite() && args.max_gap_s > 0.0) {
+        anyhow::bail!("--max-gap-s must be positive");
+    }
     let workers = if args.api_only {
         0
     } else {
@@ -66,6 +74,7 @@ pub fn run(args: &ServeArgs) -> anyhow::Result<String> {
         run_wall_time: Some(Duration::from_secs_f64(args.run_wall_time_s)),
         limits: UploadLimits {
             max_body_bytes: args.max_body_bytes,
+            max_gap_s: args.max_gap_s,
             ..UploadLimits::default()
         },
         demo: args.demo,

@@ -92,8 +92,27 @@ pub async fn count_run_into_asset(
         return count_one(store, conn, asset, run, start_s, duration_s, rows).await;
     }
     // out of order: recount from the start of the asset's history
+    recount_runs_in(store, conn, asset, &runs).await
+}
+
+/// Recounts an asset's fatigue from the start of its history over its
+/// finished runs in duty-cycle time order, inside `conn`'s transaction
+/// (after duty cycles were removed from its timeline).
+pub async fn recount_asset_in(store: &Store, conn: &mut AnyConnection, asset: &str) -> Result<(), String> {
+    let runs = done_runs_in_time_order_in(conn, asset, None).await.map_err(fault)?;
+    recount_runs_in(store, conn, asset, &runs).await
+}
+
+/// Forgets the asset's fatigue and counts `runs` (`(id, start s,
+/// duration s)`, in time order) into it from the start.
+async fn recount_runs_in(
+    store: &Store,
+    conn: &mut AnyConnection,
+    asset: &str,
+    runs: &[(String, f64, f64)],
+) -> Result<(), String> {
     reset_fatigue_in(conn, asset).await.map_err(fault)?;
-    for (id, start, duration) in &runs {
+    for (id, start, duration) in runs {
         let rows = fatigue_rows_in(conn, asset).await.map_err(fault)?;
         count_one(store, conn, asset, id, *start, *duration, rows).await?;
     }

@@ -3,6 +3,7 @@
 //! threads; fatigue per asset and hot spot is carried across duty cycles in
 //! time order.
 
+mod accept;
 mod execute;
 mod fatigue;
 mod job_lease;
@@ -15,10 +16,11 @@ pub(crate) mod tests_life;
 mod tests_wall_time;
 mod worker;
 
+pub use accept::accept_upload;
 pub use execute::{RunLimits, RunOutcome, execute_run};
 pub use fatigue::{
     DAMAGE_SLOPE_STEP, Finished, HYSTERESIS_MPA, count_and_finish, count_run_into_asset, duty_cycle_damage_slope,
-    reference_curve, run_stress_uncertainty,
+    recount_asset_in, reference_curve, run_stress_uncertainty,
 };
 pub use job_lease::{Progress, keep_lease, report_progress};
 pub use life::{

@@ -63,7 +63,7 @@ pub async fn seed_demo(state: &AppState) -> Result<String, StoreError> {
         let duty = parsed.duty.clone();
         let fits = tokio::task::spawn_blocking(move || {
             text.build()
-                .and_then(|m| validate(&duty, &m, &UploadLimits::default()))
+                .and_then(|m| validate(&duty, &m, &UploadLimits::default(), false))
                 .is_ok()
         })
         .await

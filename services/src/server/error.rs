@@ -93,6 +93,14 @@ impl From<StoreError> for ApiError {
             StoreError::IdempotencyKeyReused { message, .. } => {
                 ApiError::new(StatusCode::UNPROCESSABLE_ENTITY, "idempotency_key_reused", message)
             }
+            StoreError::Overlap { message, .. } => ApiError::new(
+                StatusCode::CONFLICT,
+                "overlap",
+                format!(
+                    "{message}; send it with ?replace=true to replace what it overlaps (those runs and their \
+                     damage are removed and the asset's fatigue recounted)"
+                ),
+            ),
             other => ApiError::internal(format_args!("store: {other}")),
         }
     }

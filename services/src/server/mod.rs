@@ -4,6 +4,7 @@
 //! finishes the requests in flight and leaves unfinished runs to resume.
 
 pub mod auth;
+mod cpu_gate;
 pub mod demo;
 mod demo_twin;
 pub mod error;
@@ -20,6 +21,7 @@ use axum::extract::DefaultBodyLimit;
 use axum::routing::get;
 use tokio::sync::watch;
 
+pub use cpu_gate::CpuGate;
 pub use error::{ApiError, ErrorBody};
 pub use state::{AppState, UploadLimits};
 
@@ -96,6 +98,7 @@ pub fn app_state(store: Store, workers: usize, run_wall_time: Option<Duration>, 
         jobs,
         metrics,
         limits,
+        cpu: CpuGate::per_cpu(),
     }
 }
 

@@ -2,6 +2,7 @@
 
 use std::sync::Arc;
 
+use super::CpuGate;
 use crate::jobs::{Jobs, Metrics};
 use crate::store::Store;
 
@@ -14,8 +15,13 @@ pub struct UploadLimits {
     pub max_samples: usize,
     /// Highest sample rate, Hz (smallest time step 1/rate).
     pub max_rate_hz: f64,
-    /// Longest duty cycle, s.
+    /// Most simulated time of one upload (the sum of its duty cycles), s.
     pub max_duration_s: f64,
+    /// Longest time between two samples of one duty cycle, s: a longer gap
+    /// means the machine was off, and the upload is split there.
+    pub max_gap_s: f64,
+    /// Most duty cycles one upload may be split into.
+    pub max_segments: usize,
 }
 
 impl Default for UploadLimits {
@@ -25,6 +31,8 @@ impl Default for UploadLimits {
             max_samples: 1_000_000,
             max_rate_hz: 1000.0,
             max_duration_s: 3600.0,
+            max_gap_s: 5.0,
+            max_segments: 100,
         }
     }
 }
@@ -36,4 +44,6 @@ pub struct AppState {
     pub jobs: Jobs,
     pub metrics: Arc<Metrics>,
     pub limits: UploadLimits,
+    /// CPU-bound work of the handlers, off the runtime.
+    pub cpu: CpuGate,
 }

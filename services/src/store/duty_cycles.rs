@@ -5,8 +5,8 @@ use hydrotwin_core::twin::{Channel, DutyCycle};
 use serde::{Deserialize, Serialize};
 use sqlx::Row;
 
-use super::idempotency::{FirstUse, reuse_message};
-use super::{Idempotency, Store, StoreError, new_id, now_ms};
+use super::timeline::{NewUpload, UploadSegment};
+use super::{Idempotency, Store, StoreError};
 
 /// Channels as stored (JSON; a missing sample is `null`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -69,78 +69,43 @@ pub struct DutyCycleRecord {
     pub duty: DutyCycle,
 }
 
-impl Store {
-    /// Stores the duty cycle and queues its run; returns the run id and whether it
-    /// is new (`false`: the idempotency key was seen before with the same asset
-    /// and body, the earlier run is returned). A key seen before with another
-    /// asset or body is [`StoreError::IdempotencyKeyReused`].
-    pub async fn accept_duty_cycle(&self, new: &NewDutyCycle<'_>) -> Result<(String, bool), StoreError> {
-        if let Some(idem) = &new.idempotency
-            && let Some(first) = self.first_use_of_key(new.tenant, idem.key).await?
-        {
-            return replay(first, new.asset, idem);
-        }
-        let channels = serde_json::to_string(&StoredChannels::from_duty(new.duty))
-            .map_err(|e| StoreError::corrupt("duty cycle", e))?;
-        let duration = new.duty.time_s.last().copied().unwrap_or(0.0) - new.duty.time_s.first().copied().unwrap_or(0.0);
-        let (dc, run, now) = (new_id(), new_id(), now_ms());
-        let mut tx = self.pool.begin().await?;
-        let inserted = sqlx::query(
-            "INSERT INTO duty_cycles (id, tenant_id, asset_id, start_s, duration_s, idempotency_key, body_sha256, \
-             channels, created_ms) VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9) \
-             ON CONFLICT (tenant_id, idempotency_key) DO NOTHING",
-        )
-        .bind(&dc)
-        .bind(new.tenant)
-        .bind(new.asset)
-        .bind(new.start_s)
-        .bind(duration)
-        .bind(new.idempotency.map(|i| i.key))
-        .bind(new.idempotency.map(|i| i.body_sha256))
-        .bind(channels)
-        .bind(now)
-        .execute(&mut *tx)
-        .await?;
-        if inserted.rows_affected() == 0 {
-            tx.rollback().await?;
-            let Some(idem) = &new.idempotency else {
-                return Err(StoreError::Conflict("duty cycle not stored".into()));
-            };
-            return match self.first_use_of_key(new.tenant, idem.key).await? {
-                Some(first) => replay(first, new.asset, idem),
-                None => Err(StoreError::Conflict(reuse_in_flight(idem.key))),
-            };
-        }
-        sqlx::query(
-            "INSERT INTO runs (id, tenant_id, asset_id, duty_cycle_id, status, progress, attempts, created_ms) \
-             VALUES ($1, $2, $3, $4, 'queued', 0, 0, $5)",
-        )
-        .bind(&run)
-        .bind(new.tenant)
-        .bind(new.asset)
-        .bind(&dc)
-        .bind(now)
-        .execute(&mut *tx)
-        .await?;
-        tx.commit().await?;
-        Ok((run, true))
+impl StoredChannels {
+    /// The JSON text of `duty` as stored.
+    pub fn json_of(duty: &DutyCycle) -> Result<String, StoreError> {
+        serde_json::to_string(&StoredChannels::from_duty(duty)).map_err(|e| StoreError::corrupt("duty cycle", e))
     }
+}
 
-    /// The upload that first used `key` in `tenant`.
-    async fn first_use_of_key(&self, tenant: &str, key: &str) -> Result<Option<FirstUse>, StoreError> {
-        let row = sqlx::query(
-            "SELECT r.id, d.asset_id, d.body_sha256 FROM duty_cycles d JOIN runs r ON r.duty_cycle_id = d.id \
-             WHERE d.tenant_id = $1 AND d.idempotency_key = $2",
-        )
-        .bind(tenant)
-        .bind(key)
-        .fetch_optional(&self.pool)
-        .await?;
-        Ok(row.map(|r| FirstUse {
-            run_id: r.get(0),
-            asset_id: r.get(1),
-            body_sha256: r.get(2),
-        }))
+impl Store {
+    /// Stores the duty cycle at `start_s` and queues its run, as an upload
+    /// of one duty cycle ([`Store::accept_upload`]: an overlap with one
+    /// already accepted is [`StoreError::Overlap`]); returns the run id and
+    /// whether it is new (`false`: the idempotency key was seen before with
+    /// the same asset and body, the earlier run is returned). A key seen
+    /// before with another asset or body is [`StoreError::IdempotencyKeyReused`].
+    pub async fn accept_duty_cycle(&self, new: &NewDutyCycle<'_>) -> Result<(String, bool), StoreError> {
+        let duration = new.duty.time_s.last().copied().unwrap_or(0.0) - new.duty.time_s.first().copied().unwrap_or(0.0);
+        let segments = [UploadSegment {
+            offset_s: 0.0,
+            duration_s: duration,
+            channels_json: StoredChannels::json_of(new.duty)?,
+        }];
+        let accepted = self
+            .accept_upload(&NewUpload {
+                tenant: new.tenant,
+                asset: new.asset,
+                start_s: Some(new.start_s),
+                segments: &segments,
+                idempotency: new.idempotency,
+                replace: false,
+            })
+            .await?;
+        let first = accepted
+            .runs
+            .into_iter()
+            .next()
+            .ok_or_else(|| StoreError::corrupt("upload", "no runs"))?;
+        Ok((first.run_id, accepted.created))
     }
 
     /// The asset and start (epoch s) of a duty cycle, without its channels.
@@ -169,23 +134,4 @@ impl Store {
             duty: stored.to_duty(),
         }))
     }
-}
-
-/// The answer to a key seen before: its first run, or the refused reuse.
-fn replay(first: FirstUse, asset: &str, idem: &Idempotency<'_>) -> Result<(String, bool), StoreError> {
-    first
-        .replay(asset, idem)
-        .map(|run| (run, false))
-        .map_err(|reuse| StoreError::IdempotencyKeyReused {
-            reuse,
-            message: reuse_message(idem.key, reuse),
-        })
-}
-
-/// The message when a key's first upload is stored but not yet visible.
-fn reuse_in_flight(key: &str) -> String {
-    format!(
-        "Idempotency-Key \"{}\" is in use by an upload in progress",
-        crate::excerpt::excerpt(key)
-    )
 }

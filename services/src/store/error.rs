@@ -19,6 +19,13 @@ pub enum StoreError {
     /// An Idempotency-Key reused for another asset or with another body.
     #[error("{message}")]
     IdempotencyKeyReused { reuse: KeyReuse, message: String },
+    /// A duty cycle overlapping time already accepted for its asset.
+    #[error("{message}")]
+    Overlap {
+        /// The run of the duty cycle it overlaps.
+        existing_run: String,
+        message: String,
+    },
 }
 
 impl StoreError {

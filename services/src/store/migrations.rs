@@ -39,6 +39,11 @@ const SQLITE: &[(i64, &str, &str)] = &[
         "asset_twin",
         include_str!("../../../migrations/sqlite/0007_asset_twin.sql"),
     ),
+    (
+        8,
+        "upload_timeline",
+        include_str!("../../../migrations/sqlite/0008_upload_timeline.sql"),
+    ),
 ];
 
 /// `(version, name, SQL)` of every PostgreSQL migration.
@@ -77,6 +82,11 @@ const POSTGRES: &[(i64, &str, &str)] = &[
         7,
         "asset_twin",
         include_str!("../../../migrations/postgres/0007_asset_twin.sql"),
+    ),
+    (
+        8,
+        "upload_timeline",
+        include_str!("../../../migrations/postgres/0008_upload_timeline.sql"),
     ),
 ];
 

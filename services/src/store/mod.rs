@@ -21,6 +21,7 @@ mod runs;
 mod sensor_series;
 mod series;
 mod tenants;
+mod timeline;
 mod usage;
 
 use std::str::FromStr;
@@ -53,6 +54,7 @@ pub use runs::{Run, RunStatus};
 pub use sensor_series::{SensorSeries, put_sensor_series_in};
 pub use series::{CHUNK_SAMPLES, decode_f64, encode_f64};
 pub use tenants::Tenant;
+pub use timeline::{AcceptedUpload, NewUpload, Placed, TimelineEntry, UploadSegment, place_upload_in};
 pub use usage::{HourMeterReading, set_calibration_uncertainty_in};
 
 /// Which database a store runs on.

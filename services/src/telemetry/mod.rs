@@ -3,10 +3,15 @@
 //! other column a channel named `<what>_<unit>`; an empty cell or `NaN` is a
 //! missing sample, anything else non-numeric an error naming line and column.
 //! A bare column of numbers without header is accepted as one channel.
-//! A table with a time column is a duty cycle for a run.
+//! A table with a time column is a duty cycle for a run; an upload is split
+//! into several where its samples stop for longer than a limit.
 
 mod duty_cycle;
+mod epoch;
+mod segments;
 mod table;
 
 pub use duty_cycle::DutyCycleFile;
+pub use epoch::{EARLIEST_EPOCH_S, LATEST_EPOCH_S, check_epoch_span};
+pub use segments::{Segment, SegmentError, split_at_gaps};
 pub use table::{ChannelTable, TelemetryError, read_table};
