@@ -164,4 +164,6 @@ mod tests_life;
 #[cfg(test)]
 mod tests_run_artifacts;
 #[cfg(test)]
+mod tests_timeline;
+#[cfg(test)]
 mod tests_twin;
