@@ -77,6 +77,13 @@ pub async fn rainflow(
         .ok_or_else(|| ApiError::not_found(format!("hot spot {hot_spot} in run {id}")))?;
     let nr = query.range_bins.unwrap_or(20).clamp(1, 200);
     let nm = query.mean_bins.unwrap_or(10).clamp(1, 200);
+    // counting a long series takes a while: off the runtime
+    let view = state.cpu.run(move || view_of(id, hot_spot, &stress, nr, nm)).await??;
+    Ok(Json(view))
+}
+
+/// The matrix (`nr` range by `nm` mean bins) and histogram of `stress` (Pa).
+fn view_of(id: String, hot_spot: String, stress: &[f64], nr: usize, nm: usize) -> Result<RainflowView, ApiError> {
     let mpa: Vec<f64> = stress.iter().map(|s| s * 1e-6).collect();
     let cycles = cycles_of(&mpa).map_err(ApiError::internal)?;
     let (lo, hi) = mpa
@@ -94,7 +101,7 @@ pub async fn rainflow(
     for c in &cycles {
         matrix.cycle(c);
     }
-    Ok(Json(RainflowView {
+    Ok(RainflowView {
         run_id: id,
         hot_spot,
         cycles: cycles.iter().map(|c| c.count).sum(),
@@ -102,5 +109,5 @@ pub async fn rainflow(
         histogram: histogram.counts.clone(),
         mean_edges_mpa: matrix.mean_bins.edges().to_vec(),
         matrix: (0..nr).map(|i| (0..nm).map(|j| matrix.count(i, j)).collect()).collect(),
-    }))
+    })
 }

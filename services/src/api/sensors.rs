@@ -12,10 +12,10 @@ use serde::{Deserialize, Serialize};
 
 use super::runs::tenant_run;
 use super::series::{SeriesQuery, decimate, window};
-use crate::jobs::RunSummary;
+use crate::jobs::{RunSummary, SensorSummary};
 use crate::server::auth::Authed;
 use crate::server::{ApiError, AppState};
-use crate::store::RunStatus;
+use crate::store::{RunStatus, SensorSeries};
 
 /// Measured and model extremes of one bucket of samples.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
@@ -109,6 +109,22 @@ pub async fn series(
         .as_deref()
         .and_then(|s| serde_json::from_str::<RunSummary>(s).ok())
         .and_then(|s| s.sensors.into_iter().find(|f| f.sensor == sensor));
+    // cutting, decimating and writing a long series takes a while: off the runtime
+    state
+        .cpu
+        .run(move || answer(id, sensor, &stored, fit, &query, csv))
+        .await?
+}
+
+/// The answer over the window of `query`: raw or decimated, JSON or CSV.
+fn answer(
+    id: String,
+    sensor: String,
+    stored: &SensorSeries,
+    fit: Option<SensorSummary>,
+    query: &SeriesQuery,
+    csv: bool,
+) -> Result<Response, ApiError> {
     let range = window(&stored.time_s, query.from_s, query.to_s);
     let (time, measured, model) = (
         &stored.time_s[range.clone()],
@@ -139,7 +155,7 @@ pub async fn series(
     }
     let raw = buckets.is_none();
     let (channel, quantity, unit) = fit.map_or_else(Default::default, |f| (f.channel, f.quantity, f.unit));
-    Ok(Json(SensorSeriesView {
+    let view = SensorSeriesView {
         run_id: id,
         sensor,
         channel,
@@ -149,8 +165,9 @@ pub async fn series(
         measured: raw.then(|| measured.to_vec()),
         model: raw.then(|| model.to_vec()),
         buckets,
-    })
-    .into_response())
+    };
+    let body = serde_json::to_vec(&view).map_err(ApiError::internal)?;
+    Ok(([(CONTENT_TYPE, "application/json")], body).into_response())
 }
 
 #[cfg(test)]

@@ -117,7 +117,22 @@ pub async fn series(
         .await?
         .ok_or_else(|| ApiError::not_found(format!("hot spot {hot_spot} in run {id}")))?;
     let time = state.store.series(&id, "time_s").await?.unwrap_or_default();
-    let range = window(&time, query.from_s, query.to_s);
+    // cutting, decimating and writing a long series takes a while: off the runtime
+    state
+        .cpu
+        .run(move || answer(id, hot_spot, &time, &stress, &query))
+        .await?
+}
+
+/// The answer over the window of `query`: raw or decimated, JSON or CSV.
+fn answer(
+    id: String,
+    hot_spot: String,
+    time: &[f64],
+    stress: &[f64],
+    query: &SeriesQuery,
+) -> Result<Response, ApiError> {
+    let range = window(time, query.from_s, query.to_s);
     let (time, stress) = (
         &time[range.clone()],
         &stress[range.start.min(stress.len())..range.end.min(stress.len())],
@@ -150,15 +165,16 @@ pub async fn series(
         return Ok(([(CONTENT_TYPE, "text/csv")], out).into_response());
     }
     let raw = buckets.is_none();
-    Ok(Json(SeriesView {
+    let view = SeriesView {
         run_id: id,
         hot_spot,
         unit: "Pa".into(),
         time_s: raw.then(|| time.to_vec()),
         stress_pa: raw.then(|| stress.to_vec()),
         buckets,
-    })
-    .into_response())
+    };
+    let body = serde_json::to_vec(&view).map_err(ApiError::internal)?;
+    Ok(([(CONTENT_TYPE, "application/json")], body).into_response())
 }
 
 #[cfg(test)]
