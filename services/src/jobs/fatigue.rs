@@ -179,7 +179,8 @@ pub fn run_stress_uncertainty(summary: &RunSummary, slope: Option<f64>) -> Resul
     Ok(Some(u))
 }
 
-/// Feeds one run's hot-spot series into the saved states.
+/// Feeds one run's hot-spot series into the saved states; the counting
+/// itself runs on a blocking thread (a long series takes a while).
 async fn count_one(
     store: &Store,
     conn: &mut AnyConnection,
@@ -202,59 +203,90 @@ async fn count_one(
             .await
             .map_err(fault)?
             .ok_or_else(|| format!("run {run} has no series of hot spot {}", h.id))?;
-        let hot = |e: FatigueError| format!("hot spot {}: {e}", h.id);
-        let curve = catalogue::curve(&h.curve).map_err(fault)?;
-        let reference = reference_curve(&curve)?;
-        let model = DamageModel::plain(curve.clone());
-        let saved = rows.iter().find(|r| r.hot_spot == h.id);
-        let mut acc = match saved {
-            Some(r) => FatigueAccumulator::resume(model, r.state.clone()),
-            None => FatigueAccumulator::new(model, HYSTERESIS_MPA),
-        }
-        .map_err(hot)?;
-        let mut reference_acc = match saved {
-            None => Some(FatigueAccumulator::new(DamageModel::plain(reference.clone()), HYSTERESIS_MPA).map_err(hot)?),
-            Some(r) => r
-                .reference_state
-                .clone()
-                .map(|state| FatigueAccumulator::resume(DamageModel::plain(reference.clone()), state))
-                .transpose()
-                .map_err(hot)?,
-        };
-        let before = saved.map_or(0.0, |r| r.damage);
-        let mpa: Vec<f64> = stress.iter().map(|s| s * 1e-6).collect();
-        acc.feed(&mpa).map_err(hot)?;
-        if let Some(r) = reference_acc.as_mut() {
-            r.feed(&mpa).map_err(hot)?;
-        }
-        let report = acc.report().map_err(hot)?;
-        let extreme = |saved: Option<f64>, fold: fn(f64, f64) -> f64, start: f64| {
-            let here = mpa.iter().copied().fold(start, fold);
-            Some(saved.map_or(here, |s| fold(s, here)))
-        };
-        let slope = duty_cycle_damage_slope(&curve, &mpa).map_err(hot)?;
-        let row = FatigueRow {
-            hot_spot: h.id.clone(),
-            curve: h.curve.clone(),
-            state: acc.state(),
-            last_start_s: start_s,
-            damage: report.damage(),
-            cycles: report.cycles(),
-            reference_state: reference_acc.map(|r| r.state()),
-            max_stress_mpa: extreme(saved.and_then(|r| r.max_stress_mpa), f64::max, f64::NEG_INFINITY),
-            min_stress_mpa: extreme(saved.and_then(|r| r.min_stress_mpa), f64::min, f64::INFINITY),
-        };
-        let point = DamagePoint {
-            hot_spot: h.id.clone(),
-            run_id: run.to_string(),
-            start_s,
-            operating_hours: duration_s / 3600.0,
-            damage_increment: report.damage() - before,
-            damage: report.damage(),
-            damage_slope: slope,
-            stress_uncertainty: run_stress_uncertainty(&summary, slope).map_err(hot)?,
-        };
+        let saved = rows.iter().find(|r| r.hot_spot == h.id).cloned();
+        let (hot_spot, curve, run_id) = (h.id.clone(), h.curve.clone(), run.to_string());
+        let summary = summary.clone();
+        let (row, point) = tokio::task::spawn_blocking(move || {
+            count_hot_spot(
+                &hot_spot,
+                &curve,
+                &run_id,
+                start_s,
+                duration_s,
+                &stress,
+                saved.as_ref(),
+                &summary,
+            )
+        })
+        .await
+        .map_err(|join| format!("counting hot spot {} stopped unexpectedly: {join}", h.id))??;
         save_fatigue_in(conn, asset, &row, &point).await.map_err(fault)?;
     }
     Ok(())
+}
+
+/// One hot spot's stress `stress` (Pa) of run `run` counted after its
+/// `saved` state: the new state and the run's damage point.
+fn count_hot_spot(
+    hot_spot: &str,
+    curve_name: &str,
+    run: &str,
+    start_s: f64,
+    duration_s: f64,
+    stress: &[f64],
+    saved: Option<&FatigueRow>,
+    summary: &RunSummary,
+) -> Result<(FatigueRow, DamagePoint), String> {
+    let hot = |e: FatigueError| format!("hot spot {hot_spot}: {e}");
+    let curve = catalogue::curve(curve_name).map_err(fault)?;
+    let reference = reference_curve(&curve)?;
+    let model = DamageModel::plain(curve.clone());
+    let mut acc = match saved {
+        Some(r) => FatigueAccumulator::resume(model, r.state.clone()),
+        None => FatigueAccumulator::new(model, HYSTERESIS_MPA),
+    }
+    .map_err(hot)?;
+    let mut reference_acc = match saved {
+        None => Some(FatigueAccumulator::new(DamageModel::plain(reference.clone()), HYSTERESIS_MPA).map_err(hot)?),
+        Some(r) => r
+            .reference_state
+            .clone()
+            .map(|state| FatigueAccumulator::resume(DamageModel::plain(reference.clone()), state))
+            .transpose()
+            .map_err(hot)?,
+    };
+    let before = saved.map_or(0.0, |r| r.damage);
+    let mpa: Vec<f64> = stress.iter().map(|s| s * 1e-6).collect();
+    acc.feed(&mpa).map_err(hot)?;
+    if let Some(r) = reference_acc.as_mut() {
+        r.feed(&mpa).map_err(hot)?;
+    }
+    let report = acc.report().map_err(hot)?;
+    let extreme = |saved: Option<f64>, fold: fn(f64, f64) -> f64, start: f64| {
+        let here = mpa.iter().copied().fold(start, fold);
+        Some(saved.map_or(here, |s| fold(s, here)))
+    };
+    let slope = duty_cycle_damage_slope(&curve, &mpa).map_err(hot)?;
+    let row = FatigueRow {
+        hot_spot: hot_spot.to_string(),
+        curve: curve_name.to_string(),
+        state: acc.state(),
+        last_start_s: start_s,
+        damage: report.damage(),
+        cycles: report.cycles(),
+        reference_state: reference_acc.map(|r| r.state()),
+        max_stress_mpa: extreme(saved.and_then(|r| r.max_stress_mpa), f64::max, f64::NEG_INFINITY),
+        min_stress_mpa: extreme(saved.and_then(|r| r.min_stress_mpa), f64::min, f64::INFINITY),
+    };
+    let point = DamagePoint {
+        hot_spot: hot_spot.to_string(),
+        run_id: run.to_string(),
+        start_s,
+        operating_hours: duration_s / 3600.0,
+        damage_increment: report.damage() - before,
+        damage: report.damage(),
+        damage_slope: slope,
+        stress_uncertainty: run_stress_uncertainty(summary, slope).map_err(hot)?,
+    };
+    Ok((row, point))
 }
