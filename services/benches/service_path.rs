@@ -114,6 +114,18 @@ fn new_agent() -> ureq::Agent {
     ureq::Agent::new_with_config(ureq::config::Config::builder().http_status_as_error(false).build())
 }
 
+/// An epoch-timed (`t`) CSV with every time `offset_s` later.
+fn shifted(csv: &[u8], offset_s: f64) -> Vec<u8> {
+    let text = std::str::from_utf8(csv).unwrap();
+    let mut lines = text.lines();
+    let mut out = format!("{}\n", lines.next().unwrap());
+    for line in lines {
+        let (t, rest) = line.split_once(',').unwrap();
+        out.push_str(&format!("{:.2},{rest}\n", t.parse::<f64>().unwrap() + offset_s));
+    }
+    out.into_bytes()
+}
+
 fn request(agent: &ureq::Agent, method: &str, url: &str, key: &str, body: Option<(&str, &[u8])>) -> (u16, Value) {
     let auth = format!("Bearer {key}");
     let response = match body {
@@ -251,14 +263,16 @@ fn main() {
         100.0 * simulate_median / path_median
     );
 
-    // b) 50 concurrent uploads, 10 per asset
+    // b) 50 concurrent uploads, 10 per asset, each a minute after the one
+    // before on its asset's timeline (the same time twice would be a 409)
     let assets: Vec<String> = (0..CONCURRENT_UPLOADS / 10)
         .map(|_| create_asset(&agent, &server, &key))
         .collect();
     let start = Arc::new(Barrier::new(CONCURRENT_UPLOADS + 1));
     let threads: Vec<_> = (0..CONCURRENT_UPLOADS)
         .map(|i| {
-            let (start, body) = (start.clone(), short.clone());
+            let start = start.clone();
+            let body = shifted(&short, 60.0 * (i / assets.len()) as f64);
             let url = format!("{}/api/v1/assets/{}/duty-cycles", server.base, assets[i % assets.len()]);
             let key = key.clone();
             std::thread::spawn(move || {

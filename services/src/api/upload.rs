@@ -241,12 +241,8 @@ pub fn split(
     for s in &mut segments {
         s.duty.channels.retain(|c| c.values.iter().any(|v| !v.is_nan()));
         if !scenario && !s.duty.channels.iter().any(|c| driving.contains(&c.name.as_str())) {
-            let what = format!("the stretch from {}", parsed.place(s.first));
-            return Err(format!(
-                "{}: {}",
-                parsed.place(s.first),
-                no_driving_channel(machine, &s.duty, &what)
-            ));
+            let what = format!("the stretch of samples from {}", parsed.place(s.first));
+            return Err(no_driving_channel(machine, &s.duty, &what));
         }
     }
     let total: f64 = segments.iter().map(|s| s.duty.end_time().unwrap_or(0.0)).sum();
@@ -309,6 +305,27 @@ mod tests {
         let parsed = parse_json(json.as_bytes()).unwrap();
         let e = validate(&parsed.duty, &cmm(), &UploadLimits::default(), false).unwrap_err();
         assert!(e.len() < 600 && e.contains("no input or sensor"), "{e}");
+    }
+
+    /// A stretch after a long gap whose spool channel has no samples drives
+    /// no input: the error names the stretch's first line; with `scenario`
+    /// it is taken, its empty channel left out.
+    #[test]
+    fn a_stretch_that_drives_no_input_is_named_by_its_line() {
+        let m = cmm();
+        let limits = UploadLimits::default();
+        let csv = b"time_s,spool_lift_pct,p_lift_a_bar\n0,0,100\n0.01,10,101\n60,,102\n60.01,,103\n";
+        let parsed = parse_csv(csv).unwrap();
+        validate(&parsed.duty, &m, &limits, false).unwrap();
+        let e = split(&parsed, &m, &limits, false).unwrap_err();
+        assert!(
+            e.contains("no channel drives") && e.contains("the stretch of samples from line 4"),
+            "{e}"
+        );
+        let segments = split(&parsed, &m, &limits, true).unwrap();
+        assert_eq!(segments.len(), 2);
+        let names: Vec<&str> = segments[1].duty.channels.iter().map(|c| c.name.as_str()).collect();
+        assert_eq!(names, vec!["p_lift_a_bar"]);
     }
 
     /// Epoch time `t` gives the start; JSON `null` is a gap.
