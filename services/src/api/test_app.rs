@@ -15,12 +15,14 @@ pub struct TestApp {
     pub router: axum::Router,
     pub store: Store,
     pub key: String,
-    dir: std::path::PathBuf,
+    dir: Option<std::path::PathBuf>,
 }
 
 impl Drop for TestApp {
     fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.dir);
+        if let Some(dir) = &self.dir {
+            let _ = std::fs::remove_dir_all(dir);
+        }
     }
 }
 
@@ -32,13 +34,20 @@ impl TestApp {
         let store = Store::open(&format!("sqlite://{}", dir.join("t.db").display()))
             .await
             .unwrap();
-        let (_, key) = store.create_key("acme").await.unwrap();
+        let mut app = Self::on(store).await;
+        app.dir = Some(dir);
+        app
+    }
+
+    /// A new app on `store` (a fresh database), with a new tenant.
+    pub async fn on(store: Store) -> Self {
+        let (_, key) = store.create_key(&format!("acme-{}", new_id())).await.unwrap();
         let state = app_state(store.clone(), 0, None, UploadLimits::default());
         TestApp {
             router: router(state),
             store,
             key,
-            dir,
+            dir: None,
         }
     }
 

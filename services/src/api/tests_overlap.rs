@@ -106,18 +106,23 @@ async fn uploads_without_a_start_time_are_appended_to_the_timeline() {
 /// Two duty cycles counted, then the first replaced by the same telemetry:
 /// right away its run and damage are gone and the asset's damage is the
 /// second's alone; once the new run is done, the damage is again the two
-/// counted in time order.
+/// counted in time order. On SQLite and (when configured) PostgreSQL.
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn replace_removes_the_old_run_and_recounts_the_asset_in_order() {
-    let app = TestApp::new().await;
+    for (store, _dir) in crate::store::tests::stores().await {
+        replace_and_recount(&TestApp::on(store).await).await;
+    }
+}
+
+async fn replace_and_recount(app: &TestApp) {
     let asset = app.asset("cmm-lift").await;
     let uri = format!("/api/v1/assets/{asset}/duty-cycles");
     let (one, two) = (data("cmm-lift-duty-1.csv"), data("cmm-lift-duty-2.csv"));
     let (_, a) = app.post_csv(&uri, &one).await;
     let (_, b) = app.post_csv(&uri, &two).await;
-    process(&app, &run_id(&a)).await;
-    process(&app, &run_id(&b)).await;
-    let both = damage(&app, &asset).await;
+    process(app, &run_id(&a)).await;
+    process(app, &run_id(&b)).await;
+    let both = damage(app, &asset).await;
     assert!(both.iter().any(|(_, d)| *d > 0.0), "{both:?}");
 
     let (status, again) = app.post_csv(&format!("{uri}?replace=true"), &one).await;
@@ -135,14 +140,14 @@ async fn replace_removes_the_old_run_and_recounts_the_asset_in_order() {
     assert_eq!(app.duty_cycles(&asset).await.len(), 2);
     let history = app.store.damage_history(&asset).await.unwrap();
     assert!(history.iter().all(|p| p.run_id == run_id(&b)), "{history:?}");
-    let alone = damage(&app, &asset).await;
+    let alone = damage(app, &asset).await;
     for ((h, d_alone), (_, d_both)) in alone.iter().zip(&both) {
         assert!(*d_alone <= *d_both, "{h}: {d_alone} > {d_both}");
     }
     assert_ne!(alone, both);
 
-    process(&app, &run_id(&again)).await;
-    let recounted = damage(&app, &asset).await;
+    process(app, &run_id(&again)).await;
+    let recounted = damage(app, &asset).await;
     for ((h, d), (_, d_both)) in recounted.iter().zip(&both) {
         assert!((d - d_both).abs() <= 1e-9 * d_both.abs(), "{h}: {d} vs {d_both}");
     }

@@ -24,7 +24,7 @@ pub async fn accept_upload(store: &Store, new: &NewUpload<'_>) -> Result<Accepte
         }
     };
     if !accepted.replaced.is_empty() {
-        recount_asset_in(store, &mut tx, new.asset)
+        recount_asset_in(&mut tx, new.asset)
             .await
             .map_err(|e| StoreError::corrupt(format!("fatigue of asset {}", new.asset), e))?;
     }

@@ -15,7 +15,7 @@ use sqlx::AnyConnection;
 
 use crate::store::{
     Asset, DamagePoint, FatigueRow, Lease, Store, damage_history_in, done_runs_in_time_order_in, fatigue_rows_in,
-    finish_run_in, lock_asset_fatigue_in, reset_fatigue_in, save_fatigue_in,
+    finish_run_in, lock_asset_fatigue_in, reset_fatigue_in, run_summary_in, save_fatigue_in, series_in,
 };
 
 /// Rainflow hysteresis gate, MPa (0: every reversal counts).
@@ -52,7 +52,7 @@ pub async fn count_and_finish(
     lock_asset_fatigue_in(&mut tx, &asset.id, &lease.worker, run)
         .await
         .map_err(fault)?;
-    count_run_into_asset(store, &mut tx, &asset.id, run).await?;
+    count_run_into_asset(&mut tx, &asset.id, run).await?;
     let rows = fatigue_rows_in(&mut tx, &asset.id).await.map_err(fault)?;
     let history = damage_history_in(&mut tx, &asset.id).await.map_err(fault)?;
     for h in &mut summary.hot_spots {
@@ -75,12 +75,7 @@ pub async fn count_and_finish(
 /// transaction: in time order after everything counted so far, or, when it
 /// starts before the latest duty cycle counted, by recounting the asset's
 /// finished runs and this one from the start.
-pub async fn count_run_into_asset(
-    store: &Store,
-    conn: &mut AnyConnection,
-    asset: &str,
-    run: &str,
-) -> Result<(), String> {
+pub async fn count_run_into_asset(conn: &mut AnyConnection, asset: &str, run: &str) -> Result<(), String> {
     let runs = done_runs_in_time_order_in(conn, asset, Some(run))
         .await
         .map_err(fault)?;
@@ -89,32 +84,27 @@ pub async fn count_run_into_asset(
     };
     let rows = fatigue_rows_in(conn, asset).await.map_err(fault)?;
     if rows.iter().all(|r| r.last_start_s < start_s) {
-        return count_one(store, conn, asset, run, start_s, duration_s, rows).await;
+        return count_one(conn, asset, run, start_s, duration_s, rows).await;
     }
     // out of order: recount from the start of the asset's history
-    recount_runs_in(store, conn, asset, &runs).await
+    recount_runs_in(conn, asset, &runs).await
 }
 
 /// Recounts an asset's fatigue from the start of its history over its
 /// finished runs in duty-cycle time order, inside `conn`'s transaction
 /// (after duty cycles were removed from its timeline).
-pub async fn recount_asset_in(store: &Store, conn: &mut AnyConnection, asset: &str) -> Result<(), String> {
+pub async fn recount_asset_in(conn: &mut AnyConnection, asset: &str) -> Result<(), String> {
     let runs = done_runs_in_time_order_in(conn, asset, None).await.map_err(fault)?;
-    recount_runs_in(store, conn, asset, &runs).await
+    recount_runs_in(conn, asset, &runs).await
 }
 
 /// Forgets the asset's fatigue and counts `runs` (`(id, start s,
 /// duration s)`, in time order) into it from the start.
-async fn recount_runs_in(
-    store: &Store,
-    conn: &mut AnyConnection,
-    asset: &str,
-    runs: &[(String, f64, f64)],
-) -> Result<(), String> {
+async fn recount_runs_in(conn: &mut AnyConnection, asset: &str, runs: &[(String, f64, f64)]) -> Result<(), String> {
     reset_fatigue_in(conn, asset).await.map_err(fault)?;
     for (id, start, duration) in runs {
         let rows = fatigue_rows_in(conn, asset).await.map_err(fault)?;
-        count_one(store, conn, asset, id, *start, *duration, rows).await?;
+        count_one(conn, asset, id, *start, *duration, rows).await?;
     }
     Ok(())
 }
@@ -182,7 +172,6 @@ pub fn run_stress_uncertainty(summary: &RunSummary, slope: Option<f64>) -> Resul
 /// Feeds one run's hot-spot series into the saved states; the counting
 /// itself runs on a blocking thread (a long series takes a while).
 async fn count_one(
-    store: &Store,
     conn: &mut AnyConnection,
     asset: &str,
     run: &str,
@@ -190,16 +179,13 @@ async fn count_one(
     duration_s: f64,
     rows: Vec<FatigueRow>,
 ) -> Result<(), String> {
-    let summary = store
-        .run_by_id(run)
+    let summary = run_summary_in(conn, run)
         .await
         .map_err(fault)?
-        .and_then(|r| r.summary)
         .ok_or_else(|| format!("run {run} has no summary"))?;
     let summary: RunSummary = serde_json::from_str(&summary).map_err(fault)?;
     for h in &summary.hot_spots {
-        let stress = store
-            .series(run, &format!("hs:{}", h.id))
+        let stress = series_in(conn, run, &format!("hs:{}", h.id))
             .await
             .map_err(fault)?
             .ok_or_else(|| format!("run {run} has no series of hot spot {}", h.id))?;

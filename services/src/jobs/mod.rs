@@ -11,6 +11,8 @@ mod life;
 mod run_artifacts;
 mod summary;
 #[cfg(test)]
+mod tests_count_lock;
+#[cfg(test)]
 pub(crate) mod tests_life;
 #[cfg(test)]
 mod tests_wall_time;

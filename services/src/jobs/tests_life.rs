@@ -75,6 +75,22 @@ pub(crate) async fn count_synthetic_run(
     start_s: f64,
     source: &str,
 ) {
+    let (run, lease, mut summary) = store_synthetic_run(store, tenant, asset, stress_mpa, start_s, source).await;
+    count_and_finish(store, asset, &run, &lease, &mut summary)
+        .await
+        .unwrap();
+}
+
+/// The run of [`count_synthetic_run`] with its output stored, not yet
+/// counted: its id, the lease that holds it and its summary.
+pub(crate) async fn store_synthetic_run(
+    store: &Store,
+    tenant: &str,
+    asset: &crate::store::Asset,
+    stress_mpa: &[f64],
+    start_s: f64,
+    source: &str,
+) -> (String, Lease, RunSummary) {
     let mut csv = String::from("time_s,spool_lift_pct\n");
     for k in 0..stress_mpa.len() {
         csv.push_str(&format!("{k},0\n"));
@@ -93,7 +109,7 @@ pub(crate) async fn count_synthetic_run(
     let lease = Lease::for_this_process(Duration::from_secs(30));
     assert!(store.claim_run(&run, &lease).await.unwrap());
     let stress_pa: Vec<f64> = stress_mpa.iter().map(|s| s * 1e6).collect();
-    let mut summary = summary(source);
+    let summary = summary(source);
     let text = serde_json::to_string(&summary).unwrap();
     assert!(
         store
@@ -101,9 +117,7 @@ pub(crate) async fn count_synthetic_run(
             .await
             .unwrap()
     );
-    count_and_finish(store, asset, &run, &lease, &mut summary)
-        .await
-        .unwrap();
+    (run, lease, summary)
 }
 
 /// Three cycles of 100 MPa.

@@ -50,9 +50,9 @@ pub use machine_versions::{
 };
 pub use machines::StoredMachine;
 pub use recordings::{RECORDING_CHUNK_BYTES, put_recording_in};
-pub use runs::{Run, RunStatus};
+pub use runs::{Run, RunStatus, run_summary_in};
 pub use sensor_series::{SensorSeries, put_sensor_series_in};
-pub use series::{CHUNK_SAMPLES, decode_f64, encode_f64};
+pub use series::{CHUNK_SAMPLES, decode_f64, encode_f64, series_in};
 pub use tenants::Tenant;
 pub use timeline::{AcceptedUpload, NewUpload, Placed, TimelineEntry, UploadSegment, place_upload_in};
 pub use usage::{HourMeterReading, set_calibration_uncertainty_in};
@@ -158,7 +158,7 @@ impl Store {
 }
 
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;
 #[cfg(test)]
 mod tests_life;
 #[cfg(test)]

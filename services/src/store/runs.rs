@@ -149,3 +149,12 @@ impl Store {
         Ok((row.get(0), row.get(1)))
     }
 }
+
+/// The JSON summary of a run, read in `conn` (see [`super::series_in`]).
+pub async fn run_summary_in(conn: &mut sqlx::AnyConnection, id: &str) -> Result<Option<String>, StoreError> {
+    let row = sqlx::query("SELECT summary FROM runs WHERE id = $1")
+        .bind(id)
+        .fetch_optional(&mut *conn)
+        .await?;
+    Ok(row.and_then(|r| r.get(0)))
+}

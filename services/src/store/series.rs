@@ -67,20 +67,7 @@ impl Store {
 
     /// A stored series of a run (`None` when there is none of that name).
     pub async fn series(&self, run: &str, name: &str) -> Result<Option<Vec<f64>>, StoreError> {
-        let rows = sqlx::query("SELECT data FROM series_chunks WHERE run_id = $1 AND series = $2 ORDER BY chunk")
-            .bind(run)
-            .bind(name)
-            .fetch_all(&self.pool)
-            .await?;
-        if rows.is_empty() {
-            return Ok(None);
-        }
-        let mut out = Vec::with_capacity(rows.len() * CHUNK_SAMPLES);
-        for r in rows {
-            let bytes: Vec<u8> = r.get(0);
-            out.extend(decode_f64(&bytes).ok_or_else(|| StoreError::corrupt(format!("series {name}"), "bad length"))?);
-        }
-        Ok(Some(out))
+        series_in(&mut *self.pool.acquire().await?, run, name).await
     }
 
     /// Names of a run's stored series.
@@ -114,4 +101,24 @@ pub(super) async fn put_series_in(
             .await?;
     }
     Ok(())
+}
+
+/// A stored series of a run read in `conn` (inside a transaction that holds
+/// the write lock, a read through the pool could wait for a connection that
+/// a writer waiting for that lock holds).
+pub async fn series_in(conn: &mut AnyConnection, run: &str, name: &str) -> Result<Option<Vec<f64>>, StoreError> {
+    let rows = sqlx::query("SELECT data FROM series_chunks WHERE run_id = $1 AND series = $2 ORDER BY chunk")
+        .bind(run)
+        .bind(name)
+        .fetch_all(&mut *conn)
+        .await?;
+    if rows.is_empty() {
+        return Ok(None);
+    }
+    let mut out = Vec::with_capacity(rows.len() * CHUNK_SAMPLES);
+    for r in rows {
+        let bytes: Vec<u8> = r.get(0);
+        out.extend(decode_f64(&bytes).ok_or_else(|| StoreError::corrupt(format!("series {name}"), "bad length"))?);
+    }
+    Ok(Some(out))
 }

@@ -7,7 +7,7 @@ use hydrotwin_core::twin::{Channel, DutyCycle};
 use super::*;
 
 /// The backends to test: a fresh SQLite file, and PostgreSQL when configured.
-pub(super) async fn stores() -> Vec<(Store, Option<tempdir::TempDir>)> {
+pub(crate) async fn stores() -> Vec<(Store, Option<tempdir::TempDir>)> {
     let dir = tempdir::TempDir::new();
     let mut out = vec![(
         Store::open(&format!("sqlite://{}", dir.path().join("t.db").display()))
