@@ -18,11 +18,19 @@ mod runs;
 mod sensors;
 mod series;
 #[cfg(test)]
+mod test_app;
+#[cfg(test)]
 pub(crate) mod test_client;
 #[cfg(test)]
 mod tests_alerts;
 #[cfg(test)]
+mod tests_gaps;
+#[cfg(test)]
 mod tests_hour_meter;
+#[cfg(test)]
+mod tests_inputs;
+#[cfg(test)]
+mod tests_overlap;
 pub mod upload;
 
 use axum::Router;

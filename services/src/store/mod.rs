@@ -21,6 +21,7 @@ mod runs;
 mod sensor_series;
 mod series;
 mod tenants;
+mod timeline;
 mod usage;
 
 use std::str::FromStr;
@@ -49,10 +50,11 @@ pub use machine_versions::{
 };
 pub use machines::StoredMachine;
 pub use recordings::{RECORDING_CHUNK_BYTES, put_recording_in};
-pub use runs::{Run, RunStatus};
+pub use runs::{Run, RunStatus, run_summary_in};
 pub use sensor_series::{SensorSeries, put_sensor_series_in};
-pub use series::{CHUNK_SAMPLES, decode_f64, encode_f64};
+pub use series::{CHUNK_SAMPLES, decode_f64, encode_f64, series_in};
 pub use tenants::Tenant;
+pub use timeline::{AcceptedUpload, NewUpload, Placed, TimelineEntry, UploadSegment, place_upload_in};
 pub use usage::{HourMeterReading, set_calibration_uncertainty_in};
 
 /// Which database a store runs on.
@@ -156,10 +158,12 @@ impl Store {
 }
 
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;
 #[cfg(test)]
 mod tests_life;
 #[cfg(test)]
 mod tests_run_artifacts;
+#[cfg(test)]
+mod tests_timeline;
 #[cfg(test)]
 mod tests_twin;
