@@ -1,10 +1,10 @@
 //! The router over a fresh SQLite store with one tenant, for the API tests
 //! that call it with `oneshot` (no jobs run unless a test starts them).
 
-use axum::body::Body;
-use axum::http::{Request, StatusCode, header};
+use axum::http::StatusCode;
 use serde_json::Value;
-use tower::ServiceExt;
+
+use super::test_client::request;
 
 use crate::server::{UploadLimits, app_state, router};
 use crate::store::{Store, new_id};
@@ -53,16 +53,7 @@ impl TestApp {
 
     /// Calls `method uri` with `body` of `content_type`; the status and the JSON answer.
     pub async fn call(&self, method: &str, uri: &str, content_type: &str, body: Vec<u8>) -> (StatusCode, Value) {
-        let request = Request::builder()
-            .method(method)
-            .uri(uri)
-            .header(header::AUTHORIZATION, format!("Bearer {}", self.key))
-            .header(header::CONTENT_TYPE, content_type)
-            .body(Body::from(body))
-            .unwrap();
-        let response = self.router.clone().oneshot(request).await.unwrap();
-        let status = response.status();
-        let bytes = axum::body::to_bytes(response.into_body(), 1 << 24).await.unwrap();
+        let (status, bytes) = request(&self.router, method, uri, &self.key, content_type, body).await;
         (status, serde_json::from_slice(&bytes).unwrap_or(Value::Null))
     }
 

@@ -19,16 +19,14 @@
 
 use std::time::{Duration, Instant};
 
-use axum::body::Body;
-use axum::http::{Request, StatusCode, header};
+use axum::http::StatusCode;
 use hydrotwin_core::fatigue::{DamageModel, FatigueAccumulator, catalogue};
 use hydrotwin_core::machine::{Machine, builtin};
 use hydrotwin_core::twin::{self, DutyCycle, FieldData, FieldRecipe, RunOptions, interpolate};
 use serde_json::{Value, json};
 use tokio::sync::watch;
-use tower::ServiceExt;
 
-use crate::api::test_client::call;
+use crate::api::test_client::{call, request};
 use crate::jobs::tests_life::store;
 use crate::server::{UploadLimits, app_state, router};
 use crate::store::{RunStatus, Store};
@@ -465,17 +463,18 @@ async fn an_asset_moves_to_a_new_machine_file_only_when_asked() {
         .replacen("name = \"cmm-lift\"", "name = \"my-lift\"", 1);
     assert!(text.contains("name = \"my-lift\""), "the built-in's name line");
     let upload = |text: String| {
-        let app = app.clone();
-        let key = key.clone();
+        let (app, key) = (app.clone(), key.clone());
         async move {
-            let request = Request::builder()
-                .method("POST")
-                .uri("/api/v1/machines")
-                .header(header::AUTHORIZATION, format!("Bearer {key}"))
-                .header(header::CONTENT_TYPE, "application/toml")
-                .body(Body::from(text))
-                .unwrap();
-            app.oneshot(request).await.unwrap().status()
+            request(
+                &app,
+                "POST",
+                "/api/v1/machines",
+                &key,
+                "application/toml",
+                text.into_bytes(),
+            )
+            .await
+            .0
         }
     };
     assert_eq!(upload(text.clone()).await, StatusCode::CREATED);
