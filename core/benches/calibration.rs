@@ -1,9 +1,11 @@
 //! Calibration's cost: the worn cmm-lift's 60 s training duty cycle
 //! (tests/field/cmm-lift-worn-train.toml: ten lifts, 100 Hz, 0.5 bar and
-//! 0.05 mm of noise) calibrated from the nominal file for every parameter
-//! it lists (seven: bulk modulus, Coulomb friction, valve discharge
-//! coefficient, two line loss factors, two pressure offsets; the target
-//! names four) with every lift's mass and times estimated jointly (27 more),
+//! 0.05 mm of noise) calibrated from the nominal file for seven parameters
+//! (bulk modulus, Coulomb friction, valve discharge coefficient, two line
+//! loss factors, two pressure offsets), and the aerated one's
+//! (tests/field/cmm-lift-air-train.toml, the same lifts) for the four the
+//! target names (air fraction, oil modulus, two offsets), each with every
+//! lift's mass and times estimated jointly (27 more),
 //! against one plain run of the same telemetry with the nominal file
 //! (baseline, same process). Target (issue "The twin follows the real
 //! machine", 2 of 2): under 20 plain-run equivalents of wall time.
@@ -33,8 +35,35 @@ fn median(mut x: Vec<f64>) -> f64 {
     x[x.len() / 2]
 }
 
+/// The worn machine's seven parameters (every one it differs in or could be
+/// confused with).
+const WORN: &[&str] = &[
+    "fluid.bulk_modulus_mpa",
+    "cylinders.lift-cylinder.friction.coulomb_n",
+    "hydraulics.components.valve.discharge_coefficient",
+    "hydraulics.components.line-3.loss_factor",
+    "hydraulics.components.line-2.loss_factor",
+    "sensors.p-lift-a.offset",
+    "sensors.p-lift-b.offset",
+];
+
+/// The aerated machine's four: air fraction, oil modulus, both offsets.
+const AERATED: &[&str] = &[
+    "fluid.air_fraction",
+    "fluid.bulk_modulus_mpa",
+    "sensors.p-lift-a.offset",
+    "sensors.p-lift-b.offset",
+];
+
 fn main() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/field/cmm-lift-worn-train.toml");
+    for (recipe, parameters) in [("cmm-lift-worn-train", WORN), ("cmm-lift-air-train", AERATED)] {
+        measure(recipe, parameters);
+    }
+}
+
+/// Times plain runs (5) and calibrations (3) of `recipe`'s telemetry.
+fn measure(recipe_name: &str, parameters: &[&str]) {
+    let path = format!("{}/../tests/field/{recipe_name}.toml", env!("CARGO_MANIFEST_DIR"));
     let recipe = FieldRecipe::parse(&std::fs::read_to_string(path).expect("recipe")).expect("recipe");
     let nominal = builtin::find("cmm-lift").expect("cmm-lift").build().expect("build");
     let telemetry = recipe.make(&nominal.description).expect("truth").telemetry;
@@ -46,8 +75,11 @@ fn main() {
             t.elapsed().as_secs_f64()
         })
         .collect();
-    let options = CalibrationOptions::default();
-    let duties = [("cmm-lift-worn-train".to_string(), telemetry.clone())];
+    let options = CalibrationOptions {
+        parameters: parameters.iter().map(|p| p.to_string()).collect(),
+        ..CalibrationOptions::default()
+    };
+    let duties = [(recipe_name.to_string(), telemetry.clone())];
     let mut report = None;
     let cal: Vec<f64> = (0..3)
         .map(|_| {
@@ -60,12 +92,9 @@ fn main() {
         .collect();
     let c = report.expect("a calibration");
     let (p, k) = (median(plain), median(cal));
+    println!("{recipe_name}: baseline plain run: median {p:.3} s");
     println!(
-        "baseline plain run 60 s: median {p:.3} s of {plain:?}",
-        plain = plain_rounded(&[p])
-    );
-    println!(
-        "calibration ({} parameters, {} lifts jointly): median {k:.3} s, {:.1} plain-run equivalents; {} iterations, {} runs",
+        "{recipe_name}: calibration ({} parameters, {} lifts jointly): median {k:.3} s, {:.1} plain-run equivalents; {} iterations, {} runs",
         c.parameters.len(),
         c.lifts.len(),
         k / p,
@@ -73,10 +102,6 @@ fn main() {
         c.runs
     );
     for e in &c.parameters {
-        println!("  {}: {:.4} +- {:.4}", e.path, e.estimate, e.standard_error);
+        println!("  {}: {:.6} +- {:.2e}", e.path, e.estimate, e.standard_error);
     }
-}
-
-fn plain_rounded(x: &[f64]) -> Vec<f64> {
-    x.iter().map(|v| (v * 1000.0).round() / 1000.0).collect()
 }

@@ -21,9 +21,9 @@ use hydrotwin_core::machine::{Machine, builtin};
 use hydrotwin_core::twin::calibration::{CalibrationOptions, calibrate};
 use hydrotwin_core::twin::{RunOptions, run};
 
-/// The truth's values of the calibrated paths (the recipe's overrides and
-/// logger offsets), and what the file has for the rest.
-fn truth_value(path: &str, nominal: f64) -> f64 {
+/// The truth's values of the calibrated paths of the worn machine (the
+/// recipe's overrides and logger offsets), and what the file has for the rest.
+fn worn_truth(path: &str, nominal: f64) -> f64 {
     match path {
         "fluid.bulk_modulus_mpa" => 733.0,
         "cylinders.lift-cylinder.friction.coulomb_n" => 300.0,
@@ -34,19 +34,34 @@ fn truth_value(path: &str, nominal: f64) -> f64 {
     }
 }
 
-#[test]
-fn calibrated_twin_follows_a_worn_machine_on_a_duty_cycle_it_never_saw() {
+/// The same for the aerated machine (cmm-lift-air-*).
+fn aerated_truth(path: &str, nominal: f64) -> f64 {
+    match path {
+        "fluid.air_fraction" => 0.005,
+        "sensors.p-lift-b.offset" => -2.0,
+        _ => nominal,
+    }
+}
+
+/// Calibrates the nominal cmm-lift on the `train` recipe's telemetry
+/// (`parameters`: the paths, empty for all of the file's), runs the
+/// calibrated twin on the `check` recipe's and asserts the targets there.
+fn calibrate_on_one_duty_cycle_and_check_on_another(
+    train: &str,
+    check: &str,
+    parameters: &[&str],
+    truth_value: fn(&str, f64) -> f64,
+) {
     let nominal = builtin::find("cmm-lift").unwrap().build().unwrap().description;
-    let train = recipe("cmm-lift-worn-train").make(&nominal).unwrap();
-    let check = recipe("cmm-lift-worn-check").make(&nominal).unwrap();
+    let train_made = recipe(train).make(&nominal).unwrap();
+    let check = recipe(check).make(&nominal).unwrap();
 
     let started = std::time::Instant::now();
-    let cal = calibrate(
-        &nominal,
-        &[("cmm-lift-worn-train".into(), train.telemetry.clone())],
-        &CalibrationOptions::default(),
-    )
-    .unwrap();
+    let options = CalibrationOptions {
+        parameters: parameters.iter().map(|p| p.to_string()).collect(),
+        ..CalibrationOptions::default()
+    };
+    let cal = calibrate(&nominal, &[(train.into(), train_made.telemetry.clone())], &options).unwrap();
     println!(
         "calibration: {} iterations, {} runs, {:.1} s, cost {:.4e} -> {:.4e}",
         cal.iterations,
@@ -57,7 +72,7 @@ fn calibrated_twin_follows_a_worn_machine_on_a_duty_cycle_it_never_saw() {
     );
     for p in &cal.parameters {
         println!(
-            "{}: {} -> {:.4} +- {:.4} (truth {})",
+            "{}: {} -> {:.6} +- {:.2e} (truth {})",
             p.path,
             p.initial,
             p.estimate,
@@ -143,6 +158,48 @@ fn calibrated_twin_follows_a_worn_machine_on_a_duty_cycle_it_never_saw() {
             );
         }
     }
+}
+
+/// The file's parameters but the air fraction, which the aerated machine's
+/// test below covers: with it free as well (all eight), the air fraction
+/// comes out 0 at its bound and the others move by less than their
+/// standard error, but the p_A offset's lands 2.4 of them low (2.973 +-
+/// 0.011 against 3; docs/validation.md).
+#[test]
+fn calibrated_twin_follows_a_worn_machine_on_a_duty_cycle_it_never_saw() {
+    calibrate_on_one_duty_cycle_and_check_on_another(
+        "cmm-lift-worn-train",
+        "cmm-lift-worn-check",
+        &[
+            "fluid.bulk_modulus_mpa",
+            "cylinders.lift-cylinder.friction.coulomb_n",
+            "hydraulics.components.valve.discharge_coefficient",
+            "hydraulics.components.line-3.loss_factor",
+            "hydraulics.components.line-2.loss_factor",
+            "sensors.p-lift-a.offset",
+            "sensors.p-lift-b.offset",
+        ],
+        worn_truth,
+    );
+}
+
+/// Air in the oil makes the bulk modulus fall with pressure (0.5 % free
+/// air: 1092 MPa at 150 bar, 666 at 10 bar); the file has none. The twin
+/// calibrates the file's air fraction (from zero) with the oil's modulus
+/// and both sensor offsets.
+#[test]
+fn calibrated_twin_follows_a_machine_with_air_in_its_oil() {
+    calibrate_on_one_duty_cycle_and_check_on_another(
+        "cmm-lift-air-train",
+        "cmm-lift-air-check",
+        &[
+            "fluid.air_fraction",
+            "fluid.bulk_modulus_mpa",
+            "sensors.p-lift-a.offset",
+            "sensors.p-lift-b.offset",
+        ],
+        aerated_truth,
+    );
 }
 
 /// A sensor's `noise_sd` from the file weighs its channel (and is reported

@@ -1,5 +1,10 @@
-//! The fluid of a description in SI: density, bulk modulus (constant, or
+//! The fluid of a description in SI: density, bulk modulus (of the oil,
 //! with entrained air at `kappa = 1.4`, seed 002) and kinematic viscosity.
+//!
+//! A file's fluid is always built with the entrained-air law, air fraction
+//! zero included (the law is then the oil's constant modulus, to the bit):
+//! its elements then report the air fraction among their parameters, so a
+//! calibration can estimate air in the oil of a file that has none.
 
 use super::super::hydraulics::FluidSpec;
 use crate::hyd::{BulkModulus, Fluid, HydError};
@@ -15,14 +20,10 @@ pub(super) fn oil_bulk_modulus(f: &FluidSpec) -> f64 {
 /// The fluid of `f`, checked.
 pub(super) fn fluid(f: &FluidSpec) -> Result<Fluid, HydError> {
     let oil = oil_bulk_modulus(f);
-    let bulk = if f.air_fraction > 0.0 {
-        BulkModulus::EntrainedAir {
-            oil,
-            air_fraction: f.air_fraction,
-            kappa: AIR_KAPPA,
-        }
-    } else {
-        BulkModulus::Constant(oil)
+    let bulk = BulkModulus::EntrainedAir {
+        oil,
+        air_fraction: f.air_fraction,
+        kappa: AIR_KAPPA,
     };
     Fluid::new(f.density_kg_m3, bulk, f.viscosity_cst * 1e-6)
 }
