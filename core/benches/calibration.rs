@@ -20,6 +20,12 @@
 //! 64 equivalents (element products 19 % and triangular solves 26 % of the
 //! time, one parameter at a time).
 //!
+//! The aerated case (four parameters from a file without air, 10
+//! iterations, 11 runs) measured 150 plain-run equivalents (317 s against
+//! the nominal file's plain run of 2.1 s), with the file's lines still
+//! linearised at 0 bar gauge, where 0.5 % air leaves 28 MPa: each of its
+//! runs took about four times a worn-case run. Over the target.
+//!
 //! A calibration takes tens of seconds, so this harness times medians of a
 //! few repetitions itself instead of criterion's ten samples: baseline 5
 //! runs, calibration 3. `cargo bench -p hydrotwin-core --bench calibration`.

@@ -182,6 +182,7 @@ pub fn fig17_circuit(p: &Fig17Params) -> Result<Fig17Circuit, HydError> {
         radius: 0.5 * p.line_diameter,
         modes: p.line_modes,
         window: true,
+        reference_pressure: 0.0,
     };
     let vol = |n: UnknownId| LineEnd {
         node: n,

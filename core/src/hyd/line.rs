@@ -44,7 +44,7 @@ use crate::model::{
 };
 
 use super::error::{HydError, positive};
-use super::fluid::Fluid;
+use super::fluid::{Fluid, P_ATM};
 
 /// How a line end is connected.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -86,6 +86,12 @@ pub struct LineParams {
     pub modes: usize,
     /// Riemann windowing of the modal gains (eq. 77).
     pub window: bool,
+    /// Gauge pressure at which the line takes the fluid's bulk modulus
+    /// (its wave speed and impedance), Pa. The modal model is linear: with
+    /// entrained air the modulus falls steeply toward vacuum (28 MPa at 0
+    /// bar gauge with 0.5 % air), so a line is linearised at its working
+    /// pressure, not at the tank's.
+    pub reference_pressure: f64,
 }
 
 /// Derived constants of a line.
@@ -102,14 +108,14 @@ pub struct LineConstants {
 }
 
 impl LineConstants {
-    /// Constants of a line with `fluid` (modulus at zero gauge pressure).
+    /// Constants of a line with `fluid` (modulus at the line's reference pressure).
     pub fn new(p: &LineParams, fluid: &Fluid) -> Self {
         Self::with_loss(p, fluid, 1.0)
     }
 
     /// The same with the friction number scaled by `loss_factor`.
     pub fn with_loss(p: &LineParams, fluid: &Fluid, loss_factor: f64) -> Self {
-        let c0 = fluid.speed_of_sound(0.0);
+        let c0 = fluid.speed_of_sound(p.reference_pressure);
         Self {
             c0,
             t: p.length / c0,
@@ -394,6 +400,14 @@ impl TransmissionLine {
         let comp = format!("line {name}");
         positive(&comp, "length", params.length)?;
         positive(&comp, "radius", params.radius)?;
+        if !(params.reference_pressure.is_finite() && params.reference_pressure > -P_ATM) {
+            return Err(HydError::InvalidParameter {
+                component: comp,
+                field: "reference_pressure",
+                value: params.reference_pressure,
+                reason: "must be a gauge pressure above vacuum",
+            });
+        }
         if params.modes == 0 || params.modes > 64 {
             return Err(HydError::InvalidParameter {
                 component: comp,

@@ -226,6 +226,11 @@ pub struct LineSpec {
     /// losses only; above 1 for fittings, bends and hose walls).
     #[serde(default = "one")]
     pub loss_factor: f64,
+    /// Gauge pressure at which the line takes the fluid's bulk modulus, bar
+    /// (default 0). With entrained air, the line's working pressure: the
+    /// modal line is linear, and the modulus at 0 bar gauge is the air's.
+    #[serde(default)]
+    pub reference_pressure_bar: f64,
 }
 
 /// 4/3 directional valve with spool dynamics (seed 000 ch. 2.5.4, seed 003).

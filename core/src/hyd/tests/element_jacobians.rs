@@ -120,6 +120,7 @@ fn line_jacobians_for_all_models() {
         radius: 2e-3,
         modes: 3,
         window: true,
+        reference_pressure: 0.0,
     };
     for (a, b) in [
         (EndKind::Volume, EndKind::Volume),

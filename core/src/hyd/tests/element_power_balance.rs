@@ -163,6 +163,7 @@ fn line_port_power_is_loss_plus_modal_energy_rate() {
         radius: 2e-3,
         modes: 3,
         window: true,
+        reference_pressure: 0.0,
     };
     for (a, b) in [
         (EndKind::Volume, EndKind::Volume),
@@ -221,6 +222,7 @@ fn line_modal_energy_at_uniform_pressure_is_the_compression_work() {
             radius: 2e-3,
             modes: 8,
             window,
+            reference_pressure: 0.0,
         };
         let k = LineConstants::new(&params, &fluid);
         assert!((k.eps - 0.54).abs() < 0.01, "eps {}", k.eps);

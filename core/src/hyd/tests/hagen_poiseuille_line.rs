@@ -20,6 +20,7 @@ fn loss_factor_scales_the_steady_drop() {
                 radius: d / 2.0,
                 modes: 3,
                 window: true,
+                reference_pressure: 0.0,
             };
             let (m, line) = line_model_with_loss(p, &fluid, kinds(model)[0], kinds(model)[1], loss);
             let w = 1e-7 / line.constants().t;
@@ -54,6 +55,7 @@ fn steady_laminar_drop_is_hagen_poiseuille_for_every_model() {
                     radius: d / 2.0,
                     modes,
                     window,
+                    reference_pressure: 0.0,
                 };
                 let (m, line) = line_model(p, &fluid, kinds(model)[0], kinds(model)[1]);
                 let w = 1e-7 / line.constants().t;

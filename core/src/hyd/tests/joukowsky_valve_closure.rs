@@ -32,6 +32,7 @@ fn fast_valve_closure_raises_pressure_by_rho_c_dv() {
         radius: r,
         modes: 16,
         window: true,
+        reference_pressure: 0.0,
     };
     let line = TransmissionLine::new(
         "line",

@@ -12,6 +12,7 @@ fn params_w(modes: usize, window: bool) -> LineParams {
         radius: 2e-3,
         modes,
         window,
+        reference_pressure: 0.0,
     }
 }
 

@@ -44,6 +44,7 @@ fn line_resonances_are_quarter_and_half_wave_frequencies() {
         radius: 2e-3,
         modes: 10,
         window: true,
+        reference_pressure: 0.0,
     };
     let c0 = fluid.speed_of_sound(0.0);
     let f_of = |w: f64| w / (2.0 * std::f64::consts::PI);
@@ -79,4 +80,49 @@ fn line_resonances_are_quarter_and_half_wave_frequencies() {
             f_of(w)
         );
     }
+}
+
+/// With entrained air the line is linearised at its reference pressure: a
+/// blocked line with 0.5 % air (oil 1.1 GPa, kappa 1.4) at 50 bar gauge
+/// rings at `c / 2L` with `c = sqrt(B(50 bar) / rho)`, B from the mixture
+/// law evaluated here by hand (`1/B = (1/B_oil + r/(kappa p)) / (1 + r)`,
+/// `r = x/(1-x) (p_atm/p)^(1/kappa)`: 1050.84 MPa, c = 1160.7 m/s), not
+/// at the 28 MPa of 0 bar gauge (190 m/s).
+#[test]
+fn a_line_with_air_rings_at_the_wave_speed_of_its_reference_pressure() {
+    use crate::hyd::{BulkModulus, Fluid, P_ATM};
+    let (x, kappa, oil, rho) = (0.005, 1.4, 1.1e9, 780.0);
+    let fluid = Fluid::new(
+        rho,
+        BulkModulus::EntrainedAir {
+            oil,
+            air_fraction: x,
+            kappa,
+        },
+        1e-8,
+    )
+    .unwrap();
+    let p_ref = 50e5;
+    let pa = p_ref + P_ATM;
+    let r = x / (1.0 - x) * (P_ATM / pa).powf(1.0 / kappa);
+    let b = (1.0 + r) / (1.0 / oil + r / (kappa * pa));
+    assert!((b / 1.05084e9 - 1.0).abs() < 1e-5, "{b}");
+    let c = (b / rho).sqrt();
+    let p = LineParams {
+        length: 2.0,
+        radius: 2e-3,
+        modes: 10,
+        window: true,
+        reference_pressure: p_ref,
+    };
+    let (m, _) = line_model(p, &fluid, kinds(LineModel::Q)[0], kinds(LineModel::Q)[1]);
+    let f = c / (2.0 * p.length);
+    let w0 = 2.0 * std::f64::consts::PI * f;
+    let w = peak(
+        |w| modal_transfer(&m, kinds(LineModel::Q), w)[0][0].norm(),
+        0.9 * w0,
+        1.1 * w0,
+    );
+    let f_model = w / (2.0 * std::f64::consts::PI);
+    assert!((f_model / f - 1.0).abs() < 2e-3, "{f_model} Hz vs {f} Hz");
 }

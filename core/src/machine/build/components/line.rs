@@ -13,6 +13,7 @@ impl LineSpec {
             radius: 0.5e-3 * self.inner_diameter_mm,
             modes: self.modes,
             window: self.window,
+            reference_pressure: self.reference_pressure_bar * 1e5,
         };
         let end = |k: usize| {
             let (node, kind) = ports.node(k);
