@@ -667,6 +667,27 @@ fn machine_show_is_verbatim_and_round_trips_through_the_loader() {
     }
 }
 
+/// A file that extends a file beside it, which extends the built-in
+/// cmm-lift, loads as cmm-lift itself (the same static equilibrium, as
+/// JSON); files that extend each other are refused naming each file.
+#[test]
+fn machine_files_extend_files_relative_to_them() {
+    let dir = test_dir("extends");
+    std::fs::create_dir_all(dir.join("fleet")).unwrap();
+    std::fs::create_dir_all(dir.join("site")).unwrap();
+    std::fs::write(dir.join("fleet/lift.toml"), "extends = \"cmm-lift\"\n").unwrap();
+    let asset = dir.join("site/asset.toml");
+    std::fs::write(&asset, "extends = \"../fleet/lift.toml\"\n").unwrap();
+    let from_files = json(&hydrotwin(&["statics", "--machine", asset.to_str().unwrap()], None));
+    let built_in = json(&hydrotwin(&["statics", "--machine", "cmm-lift"], None));
+    assert_eq!(from_files, built_in);
+
+    std::fs::write(dir.join("fleet/lift.toml"), "extends = \"../site/asset.toml\"\n").unwrap();
+    let e = error_line(&hydrotwin(&["statics", "--machine", asset.to_str().unwrap()], None));
+    assert!(e.contains("extends runs in a circle"), "{e}");
+    assert!(e.contains("site/asset.toml -> ") && e.contains("fleet/lift.toml -> "), "{e}");
+}
+
 /// `simulate --rrd` writes a Rerun recording next to the CSV: a valid RRD
 /// stream (read back with Rerun's decoder) with the beams, the cylinder,
 /// the nodes, the chamber pressures, the hot-spot stresses and the valve

@@ -11,7 +11,8 @@ use super::fault::MachineError;
 use super::hot_spot::HotSpotSpec;
 use super::hydraulics::{FluidSpec, HydraulicsSpec};
 use super::input::InputSpec;
-use super::load::{Format, parse};
+use super::compose::{self, FileOrigin};
+use super::load::Format;
 use super::payload::PayloadSpec;
 use super::sensor::SensorSpec;
 use super::structure::StructureSpec;
@@ -158,9 +159,19 @@ fn strip_nulls(v: &mut serde_json::Value) {
 }
 
 impl MachineDescription {
-    /// Parses a description in the given format (syntax and type errors name line and column).
+    /// Parses a description in the given format (syntax and type errors
+    /// name line and column). A description that `extends` a built-in
+    /// machine is resolved first; one that extends a file needs
+    /// [`MachineDescription::parse_file`].
     pub fn parse(text: &str, format: Format) -> Result<Self, MachineError> {
-        parse(text, format)
+        compose::parse_description(text, format, None)
+    }
+
+    /// Parses a description read from the file `origin.path`: its
+    /// `extends` may name a built-in machine or a file relative to it,
+    /// which `origin.read` reads.
+    pub fn parse_file(text: &str, format: Format, origin: FileOrigin<'_>) -> Result<Self, MachineError> {
+        compose::parse_description(text, format, Some(origin))
     }
 
     /// The description as text in `format` (a calibrated file written back):
@@ -178,8 +189,12 @@ impl MachineDescription {
         }
     }
 
-    /// The JSON Schema of the format, generated from these types.
+    /// The JSON Schema of the format, generated from these types, with the
+    /// keys of a file that extends another (`extends`, `remove`).
     pub fn json_schema() -> serde_json::Value {
-        serde_json::to_value(schemars::schema_for!(MachineDescription)).unwrap_or(serde_json::Value::Null)
+        let mut schema =
+            serde_json::to_value(schemars::schema_for!(MachineDescription)).unwrap_or(serde_json::Value::Null);
+        compose::add_composition_keys(&mut schema);
+        schema
     }
 }

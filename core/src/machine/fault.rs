@@ -32,6 +32,9 @@ pub enum MachineError {
     /// The description parsed but is inconsistent; every fault is listed.
     #[error("the machine description has {} fault(s):\n{}", .0.len(), join(.0))]
     Invalid(Vec<Fault>),
+    /// A file that extends another could not be put together with its bases.
+    #[error(transparent)]
+    Compose(#[from] super::compose::ComposeError),
 }
 
 fn join(faults: &[Fault]) -> String {

@@ -8,6 +8,7 @@
 mod build;
 pub mod builtin;
 pub mod calibration;
+mod compose;
 pub mod components;
 pub mod cylinder;
 mod description;
@@ -19,11 +20,13 @@ mod load;
 pub mod payload;
 mod sensor;
 pub mod structure;
+mod value_path;
 
 pub use build::{
     BuildOptions, CylinderModel, Machine, MachineCylinder, MachineInput, MachinePayload, PressureNode, Quantity,
     QuantitySource, STROKE_ROD_STIFFENING, StructuralNode,
 };
+pub use compose::{ComposeError, FileOrigin};
 pub use description::{IntegratorSpec, MachineDescription, SimulationSpec};
 pub use fault::{Fault, Faults, MachineError};
 pub use hot_spot::HotSpotSpec;

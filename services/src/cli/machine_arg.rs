@@ -1,8 +1,11 @@
 //! `--machine NAME|FILE`: a built-in machine by name, or a description file
-//! (`.json` or `.toml`; other names are sniffed).
+//! (`.json` or `.toml`; other names are sniffed). A file's `extends` may
+//! name a built-in machine or a file relative to it.
+
+use std::path::Path;
 
 use anyhow::{Context, anyhow};
-use hydrotwin_core::machine::{Format, Machine, builtin};
+use hydrotwin_core::machine::{FileOrigin, Format, Machine, builtin};
 
 /// Builds the machine a `--machine` argument names.
 pub fn load_machine(arg: &str) -> anyhow::Result<Machine> {
@@ -17,5 +20,10 @@ pub fn load_machine(arg: &str) -> anyhow::Result<Machine> {
         )
     })?;
     let format = Format::from_path(arg).unwrap_or_else(|| Format::sniff(&text));
-    Machine::from_text(&text, format).with_context(|| arg.to_string())
+    let read = |path: &Path| std::fs::read_to_string(path);
+    let origin = FileOrigin {
+        path: Path::new(arg),
+        read: &read,
+    };
+    Machine::from_file_text(&text, format, origin).with_context(|| arg.to_string())
 }

@@ -193,6 +193,16 @@ impl Machine {
         Machine::build(MachineDescription::parse(text, format)?)
     }
 
+    /// Parses and builds a machine read from a file (its `extends` may
+    /// name a file beside it, see [`MachineDescription::parse_file`]).
+    pub fn from_file_text(
+        text: &str,
+        format: super::load::Format,
+        origin: super::FileOrigin<'_>,
+    ) -> Result<Machine, MachineError> {
+        Machine::build(MachineDescription::parse_file(text, format, origin)?)
+    }
+
     /// Builds the model; every fault is reported at once.
     pub fn build(description: MachineDescription) -> Result<Machine, MachineError> {
         Machine::build_with(description, &BuildOptions::default())

@@ -8,6 +8,7 @@ use serde_json::Value;
 use thiserror::Error;
 
 use super::super::description::MachineDescription;
+use super::super::value_path::walk_mut;
 
 /// A path that does not lead to a number.
 #[derive(Debug, Error, Clone, PartialEq)]
@@ -47,43 +48,11 @@ fn serialized(description: &MachineDescription) -> Value {
 }
 
 fn walk<'v>(root: &'v mut Value, path: &str) -> Result<&'v mut Value, PathError> {
-    let mut at = root;
-    for segment in path.split('.') {
-        let known = |v: &Value| match v {
-            Value::Object(m) => m.keys().cloned().collect::<Vec<_>>().join(", "),
-            Value::Array(a) => a
-                .iter()
-                .filter_map(|e| e.get("id").and_then(Value::as_str).map(String::from))
-                .collect::<Vec<_>>()
-                .join(", "),
-            _ => String::from("nothing"),
-        };
-        enum Step {
-            Key,
-            Index(usize),
-        }
-        let step = match &*at {
-            Value::Object(m) if m.contains_key(segment) => Some(Step::Key),
-            Value::Array(a) => a
-                .iter()
-                .position(|e| e.get("id").and_then(Value::as_str) == Some(segment))
-                .map(Step::Index),
-            _ => None,
-        };
-        let Some(step) = step else {
-            return Err(PathError::NotFound {
-                path: path.to_string(),
-                segment: segment.to_string(),
-                known: known(at),
-            });
-        };
-        let next = match step {
-            Step::Key => &mut at[segment],
-            Step::Index(i) => &mut at[i],
-        };
-        at = next;
-    }
-    Ok(at)
+    walk_mut(root, path).map_err(|e| PathError::NotFound {
+        path: path.to_string(),
+        segment: e.segment,
+        known: e.known,
+    })
 }
 
 /// The number at `path`.

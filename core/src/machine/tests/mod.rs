@@ -1,6 +1,7 @@
 //! Tests of machine descriptions: parsing, fault reports, building.
 
 mod cantilever_machine_file;
+mod composed_machine_files;
 mod cylinder_mass_hydraulic_frequency;
 mod faults_are_named;
 mod fig17_builtin_matches_reference_circuit;
