@@ -685,7 +685,10 @@ fn machine_files_extend_files_relative_to_them() {
     std::fs::write(dir.join("fleet/lift.toml"), "extends = \"../site/asset.toml\"\n").unwrap();
     let e = error_line(&hydrotwin(&["statics", "--machine", asset.to_str().unwrap()], None));
     assert!(e.contains("extends runs in a circle"), "{e}");
-    assert!(e.contains("site/asset.toml -> ") && e.contains("fleet/lift.toml -> "), "{e}");
+    assert!(
+        e.contains("site/asset.toml -> ") && e.contains("fleet/lift.toml -> "),
+        "{e}"
+    );
 }
 
 /// `simulate --rrd` writes a Rerun recording next to the CSV: a valid RRD

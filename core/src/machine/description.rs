@@ -6,12 +6,12 @@ use serde::{Deserialize, Serialize};
 
 use super::calibration::CalibrationSpec;
 use super::components::{LimitSwitchSpec, ReducedBodySpec, SlidingJointSpec};
+use super::compose::{self, FileOrigin};
 use super::cylinder::CylinderSpec;
 use super::fault::MachineError;
 use super::hot_spot::HotSpotSpec;
 use super::hydraulics::{FluidSpec, HydraulicsSpec};
 use super::input::InputSpec;
-use super::compose::{self, FileOrigin};
 use super::load::Format;
 use super::payload::PayloadSpec;
 use super::sensor::SensorSpec;

@@ -8,8 +8,8 @@
 mod build;
 pub mod builtin;
 pub mod calibration;
-mod compose;
 pub mod components;
+mod compose;
 pub mod cylinder;
 mod description;
 mod fault;

@@ -87,7 +87,10 @@ mod tests {
     #[test]
     fn keys_and_ids_lead_to_a_value() {
         let mut v = tree();
-        assert_eq!(*walk_mut(&mut v, "cylinders.lift.friction.coulomb_n").unwrap(), json!(100.0));
+        assert_eq!(
+            *walk_mut(&mut v, "cylinders.lift.friction.coulomb_n").unwrap(),
+            json!(100.0)
+        );
         assert_eq!(*walk_mut(&mut v, "fluid.bulk_modulus_mpa").unwrap(), json!(1100.0));
     }
 
@@ -102,7 +105,10 @@ mod tests {
     #[test]
     fn removal_takes_keys_and_entries_out() {
         let mut v = tree();
-        assert_eq!(remove(&mut v, "cylinders.lift.friction").unwrap(), json!({"coulomb_n": 100.0}));
+        assert_eq!(
+            remove(&mut v, "cylinders.lift.friction").unwrap(),
+            json!({"coulomb_n": 100.0})
+        );
         assert_eq!(remove(&mut v, "cylinders.lift").unwrap(), json!({"id": "lift"}));
         assert_eq!(v["cylinders"], json!([]));
         assert_eq!(remove(&mut v, "fluid").unwrap(), json!({"bulk_modulus_mpa": 1100.0}));

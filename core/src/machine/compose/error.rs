@@ -9,7 +9,9 @@ use super::super::fault::MachineError;
 #[derive(Debug, Error, PartialEq)]
 pub enum ComposeError {
     /// `extends` names neither a built-in machine nor a file that can be read.
-    #[error("{file}: extends \"{target}\", which is not a built-in machine ({builtins}) and not a readable file ({path}: {reason})")]
+    #[error(
+        "{file}: extends \"{target}\", which is not a built-in machine ({builtins}) and not a readable file ({path}: {reason})"
+    )]
     BaseNotFound {
         /// The extending file.
         file: String,
@@ -25,7 +27,9 @@ pub enum ComposeError {
     /// `extends` names a file, but the extending text was not read from a
     /// file (an uploaded description, a built-in), so there is no directory
     /// to find it in.
-    #[error("{file}: extends \"{target}\", which is not a built-in machine ({builtins}); a file can be extended only by a file read from disk")]
+    #[error(
+        "{file}: extends \"{target}\", which is not a built-in machine ({builtins}); a file can be extended only by a file read from disk"
+    )]
     NoDirectory {
         /// The extending file.
         file: String,

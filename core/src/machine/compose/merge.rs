@@ -63,7 +63,10 @@ mod tests {
             json!({"fluid": {"density_kg_m3": 780.0, "bulk_modulus_mpa": 1100.0}, "name": "a"}),
             json!({"fluid": {"bulk_modulus_mpa": 900.0}, "name": "b"}),
         );
-        assert_eq!(v, json!({"fluid": {"density_kg_m3": 780.0, "bulk_modulus_mpa": 900.0}, "name": "b"}));
+        assert_eq!(
+            v,
+            json!({"fluid": {"density_kg_m3": 780.0, "bulk_modulus_mpa": 900.0}, "name": "b"})
+        );
     }
 
     #[test]
@@ -90,7 +93,10 @@ mod tests {
     #[test]
     fn a_table_of_another_kind_replaces_the_base_table() {
         let lugre = json!({"model": "lugre", "static_n": 1000.0, "bristle_stiffness_n_m": 8e6});
-        let v = merged(json!({"friction": lugre.clone()}), json!({"friction": {"model": "tanh", "static_n": 500.0}}));
+        let v = merged(
+            json!({"friction": lugre.clone()}),
+            json!({"friction": {"model": "tanh", "static_n": 500.0}}),
+        );
         assert_eq!(v, json!({"friction": {"model": "tanh", "static_n": 500.0}}));
         let v = merged(json!({"friction": lugre}), json!({"friction": {"static_n": 900.0}}));
         assert_eq!(v["friction"]["static_n"], json!(900.0));

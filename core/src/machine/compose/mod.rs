@@ -106,10 +106,9 @@ fn resolve(mut value: Value, source: &Source<'_>, chain: &mut Vec<String>) -> Re
     let remove = map.remove(REMOVE);
     let removals = match remove {
         None => Vec::new(),
-        Some(Value::Array(paths)) if paths.iter().all(Value::is_string) => paths
-            .into_iter()
-            .filter_map(|p| p.as_str().map(String::from))
-            .collect(),
+        Some(Value::Array(paths)) if paths.iter().all(Value::is_string) => {
+            paths.into_iter().filter_map(|p| p.as_str().map(String::from)).collect()
+        }
         Some(other) => {
             return Err(ComposeError::Form {
                 file,

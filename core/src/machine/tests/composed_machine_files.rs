@@ -11,9 +11,18 @@ use crate::machine::builtin;
 use crate::machine::{ComposeError, FileOrigin, Format, Machine, MachineDescription, MachineError};
 
 const WRITTEN_OUT: [(&str, &str); 3] = [
-    ("cmm-lift-rod-linear", include_str!("written_out/cmm-lift-rod-linear.toml")),
-    ("cmm-lift-rod-hermite", include_str!("written_out/cmm-lift-rod-hermite.toml")),
-    ("cmm-lift-rod-combined", include_str!("written_out/cmm-lift-rod-combined.toml")),
+    (
+        "cmm-lift-rod-linear",
+        include_str!("written_out/cmm-lift-rod-linear.toml"),
+    ),
+    (
+        "cmm-lift-rod-hermite",
+        include_str!("written_out/cmm-lift-rod-hermite.toml"),
+    ),
+    (
+        "cmm-lift-rod-combined",
+        include_str!("written_out/cmm-lift-rod-combined.toml"),
+    ),
 ];
 
 #[test]
@@ -101,7 +110,10 @@ fn a_base_that_cannot_be_read_is_named_with_its_path() {
             if file == "site/a.toml" && target == "base.toml" && path == "site/base.toml"),
         "{e:?}"
     );
-    assert!(text.contains("not a built-in machine (fig17-circuit, cmm-lift"), "{text}");
+    assert!(
+        text.contains("not a built-in machine (fig17-circuit, cmm-lift"),
+        "{text}"
+    );
     assert!(text.contains("site/base.toml: no such file"), "{text}");
 }
 
@@ -112,7 +124,11 @@ fn a_file_extends_only_builtins_when_it_was_not_read_from_disk() {
         matches!(&e, ComposeError::NoDirectory { file, target, .. } if file == "the description" && target == "cmm-lfit"),
         "{e:?}"
     );
-    assert!(e.to_string().contains("a file can be extended only by a file read from disk"), "{e}");
+    assert!(
+        e.to_string()
+            .contains("a file can be extended only by a file read from disk"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -128,7 +144,10 @@ fn files_extending_each_other_are_a_cycle_named_file_by_file() {
             chain: vec!["m/a.toml".into(), "m/b.toml".into(), "m/a.toml".into()]
         }
     );
-    assert_eq!(e.to_string(), "extends runs in a circle: m/a.toml -> m/b.toml -> m/a.toml");
+    assert_eq!(
+        e.to_string(),
+        "extends runs in a circle: m/a.toml -> m/b.toml -> m/a.toml"
+    );
 }
 
 #[test]
@@ -143,15 +162,29 @@ fn removing_what_the_base_lacks_names_the_file_the_path_and_what_is_there() {
         "extends = \"cmm-lift\"\nremove = [\"fluid.air_fraction\"]\n",
         Format::Toml,
     ));
-    assert!(matches!(&e, ComposeError::RemoveAbsent { segment, .. } if segment == "air_fraction"), "{e:?}");
+    assert!(
+        matches!(&e, ComposeError::RemoveAbsent { segment, .. } if segment == "air_fraction"),
+        "{e:?}"
+    );
 }
 
 #[test]
 fn remove_without_extends_and_malformed_keys_are_faults() {
-    let e = compose_error(MachineDescription::parse("name = \"x\"\nremove = [\"fluid\"]\n", Format::Toml));
-    assert_eq!(e, ComposeError::RemoveWithoutBase { file: "the description".into() });
+    let e = compose_error(MachineDescription::parse(
+        "name = \"x\"\nremove = [\"fluid\"]\n",
+        Format::Toml,
+    ));
+    assert_eq!(
+        e,
+        ComposeError::RemoveWithoutBase {
+            file: "the description".into()
+        }
+    );
     let e = compose_error(MachineDescription::parse("extends = 3\n", Format::Toml));
-    assert!(matches!(&e, ComposeError::Form { key: "extends", found, .. } if found == "3"), "{e:?}");
+    assert!(
+        matches!(&e, ComposeError::Form { key: "extends", found, .. } if found == "3"),
+        "{e:?}"
+    );
     let e = compose_error(MachineDescription::parse(
         "extends = \"cmm-lift\"\nremove = \"fluid\"\n",
         Format::Toml,
@@ -161,7 +194,10 @@ fn remove_without_extends_and_malformed_keys_are_faults() {
 
 #[test]
 fn a_base_with_a_syntax_error_is_named() {
-    let disk = Disk::new(&[("a.toml", "extends = \"b.toml\"\n"), ("b.toml", "name = \"b\"\n[fluid\n")]);
+    let disk = Disk::new(&[
+        ("a.toml", "extends = \"b.toml\"\n"),
+        ("b.toml", "name = \"b\"\n[fluid\n"),
+    ]);
     let e = compose_error(disk.parse("a.toml"));
     let ComposeError::Base { file, source } = &e else {
         panic!("{e:?}");
@@ -214,7 +250,11 @@ fn the_schema_has_extends_and_remove_and_needs_a_name_only_without_a_base() {
     let schema = MachineDescription::json_schema();
     assert_eq!(schema["properties"]["extends"]["type"], "string");
     assert_eq!(schema["properties"]["remove"]["items"]["type"], "string");
-    assert!(!schema["required"].as_array().unwrap().iter().any(|k| k == "name"), "{}", schema["required"]);
+    assert!(
+        !schema["required"].as_array().unwrap().iter().any(|k| k == "name"),
+        "{}",
+        schema["required"]
+    );
     assert_eq!(
         schema["anyOf"],
         serde_json::json!([{"required": ["name"]}, {"required": ["extends"]}])
