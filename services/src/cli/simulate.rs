@@ -129,7 +129,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<String> {
                 .map_or(UpAxis::Y, UpAxis::from_gravity),
             ..RecordingOptions::default()
         };
-        let mut data = RecordingData::from_run(&machine.description.name, &output);
+        let mut data = RecordingData::from_run(&machine.description.name, &output).with_layout_of(&machine.description);
         data.properties = RecordingProperties::default()
             .with("machine", machine.description.name.as_str())
             .with("input", args.input.as_deref().unwrap_or("the machine's scenario"));

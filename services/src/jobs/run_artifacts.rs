@@ -110,7 +110,7 @@ pub fn recording_bytes(run: &RunIdentity, machine: &Machine, output: &RunOutput)
             .map_or(UpAxis::Y, UpAxis::from_gravity),
         ..RecordingOptions::default()
     };
-    let mut data = RecordingData::from_run(&run.recording_name(), output);
+    let mut data = RecordingData::from_run(&run.recording_name(), output).with_layout_of(&machine.description);
     data.properties = run.recording_properties();
     to_bytes(&data, &options).map_err(|e| format!("recording of run {}: {e}", run.run_id))
 }

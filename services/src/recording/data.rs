@@ -4,6 +4,7 @@
 //! events.
 
 use super::error::RecordingError;
+use super::layout::RecordingLayout;
 use super::properties::RecordingProperties;
 
 /// What a segment is; decides its entity path and its thickness.
@@ -98,6 +99,8 @@ pub struct RecordingData {
     pub scalars: Vec<ScalarSeries>,
     /// Text events, any order.
     pub events: Vec<RecordedEvent>,
+    /// Which series the viewer shows together (the recording's blueprint).
+    pub layout: RecordingLayout,
 }
 
 fn invalid(field: impl Into<String>, message: impl Into<String>) -> RecordingError {

@@ -6,6 +6,7 @@ use hydrotwin_core::twin::{self, RunOutput};
 
 use super::data::{EventLevel, RecordedEvent, RecordedSegment, RecordingData, ScalarSeries, SegmentKind};
 use super::entity_paths;
+use super::layout::RecordingLayout;
 use super::properties::RecordingProperties;
 
 impl From<twin::SegmentKind> for SegmentKind {
@@ -45,7 +46,8 @@ fn element_stress(output: &RunOutput, element: &str) -> Option<Vec<f64>> {
 
 impl RecordingData {
     /// The recording of a run named `name` (machine or run id), without
-    /// properties (the caller knows the asset, run and duty cycle).
+    /// properties (the caller knows the asset, run and duty cycle) and with
+    /// the folder layout (see [`RecordingData::with_layout_of`]).
     pub fn from_run(name: &str, output: &RunOutput) -> Self {
         let structure = &output.structure;
         let segments = structure
@@ -88,6 +90,16 @@ impl RecordingData {
             segments,
             scalars,
             events,
+            layout: RecordingLayout::default(),
         }
+    }
+}
+
+impl RecordingData {
+    /// The recording with the layout of a run of `machine`: each
+    /// cylinder's chamber pressures together, the valve commands together.
+    pub fn with_layout_of(mut self, machine: &hydrotwin_core::machine::MachineDescription) -> Self {
+        self.layout = RecordingLayout::of_machine(machine, &self);
+        self
     }
 }

@@ -17,20 +17,28 @@
 //! events                                                                  TextLog
 //! __properties (name, start time), __properties/hydrotwin                 RecordingInfo, text properties
 //! ```
+//!
+//! With the data goes a blueprint ([`blueprint`]): the viewer opens on the
+//! 3D structure, each cylinder's pressures, the hot-spot stresses, and the
+//! valve commands over the events, instead of its automatic layout.
 
+mod blueprint;
 mod colour_map;
 mod data;
 pub mod entity_paths;
 mod error;
 mod from_run;
+mod layout;
 mod options;
 mod properties;
 mod read;
 mod write;
 
+pub use blueprint::names as view_names;
 pub use colour_map::{NO_STRESS_COLOUR, StressColourMap};
 pub use data::{EventLevel, RecordedEvent, RecordedSegment, RecordingData, ScalarSeries, SegmentKind};
 pub use error::RecordingError;
+pub use layout::{RecordingLayout, SeriesGroup};
 pub use options::{RecordingOptions, UpAxis};
 pub use properties::{PROPERTIES_ENTITY, RecordingProperties};
 pub use read::{EntitySummary, RecordingSummary, decode_chunks, has_rrd_magic, read_summary};

@@ -15,7 +15,8 @@ pub fn has_rrd_magic(bytes: &[u8]) -> bool {
     bytes.starts_with(&RRD_FOURCC)
 }
 
-/// Every data chunk of the recording, in stream order.
+/// Every data chunk of the recording, in stream order (the chunks of the
+/// blueprint sent with it left out).
 pub fn decode_chunks(bytes: &[u8]) -> Result<Vec<Chunk>, RecordingError> {
     if !has_rrd_magic(bytes) {
         return Err(RecordingError::NotRrd(format!(
@@ -27,7 +28,10 @@ pub fn decode_chunks(bytes: &[u8]) -> Result<Vec<Chunk>, RecordingError> {
     let mut chunks = Vec::new();
     for message in DecoderApp::decode_lazy(bytes) {
         let message = message.map_err(|e| RecordingError::NotRrd(e.to_string()))?;
-        if let LogMsg::ArrowMsg(_, arrow) = message {
+        // the recording's own chunks, not those of its blueprint (the viewer layout)
+        if let LogMsg::ArrowMsg(store, arrow) = message
+            && store.is_recording()
+        {
             chunks.push(Chunk::from_arrow_msg(&arrow).map_err(|e| RecordingError::NotRrd(e.to_string()))?);
         }
     }

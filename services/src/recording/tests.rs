@@ -75,6 +75,7 @@ fn sample() -> RecordingData {
             },
         ],
         time_s,
+        layout: RecordingLayout::default(),
     }
 }
 

@@ -1,16 +1,19 @@
-//! Writes a [`RecordingData`] as a Rerun recording (`.rrd`): everything is
-//! logged column-wise on the timeline `time` (one row per output time)
-//! into an in-memory sink, then encoded.
+//! Writes a [`RecordingData`] as a Rerun recording (`.rrd`): its
+//! blueprint (the viewer layout), then everything logged column-wise on
+//! the timeline `time` (one row per output time) into an in-memory sink,
+//! then encoded.
 
 use std::io::Write;
 use std::path::Path;
 
+use rerun::blueprint::BlueprintActivation;
 use rerun::components::{Color, LineStrip3D, Radius, Text, TextLogLevel, Timestamp};
 use rerun::datatypes::TimeInt;
 use rerun::{
     AnyValues, LineStrips3D, Points3D, RecordingStream, RecordingStreamBuilder, Scalars, TextLog, ViewCoordinates,
 };
 
+use super::blueprint::blueprint;
 use super::colour_map::{NO_STRESS_COLOUR, StressColourMap};
 use super::data::{EventLevel, RecordedSegment, RecordingData, SegmentKind};
 use super::entity_paths;
@@ -202,6 +205,15 @@ pub fn to_bytes(data: &RecordingData, options: &RecordingOptions) -> Result<Vec<
     rec.set_log_tick_enabled(false);
     rec.set_log_time_enabled(false);
     log_properties(&rec, data)?;
+    blueprint(data, &data.layout)
+        .send(
+            &rec,
+            BlueprintActivation {
+                make_active: true,
+                make_default: true,
+            },
+        )
+        .map_err(rerun_error)?;
     log_recording(&rec, data, options)?;
     storage.drain_as_bytes().map_err(rerun_error)
 }
