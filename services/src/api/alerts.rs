@@ -6,6 +6,7 @@ use axum::Json;
 use axum::extract::{Path, Query, State};
 use serde::Deserialize;
 
+use super::json_object::JsonObject;
 use super::life::today;
 use crate::alerts::evaluate_and_notify;
 use crate::alerts::webhook::check_url;
@@ -15,6 +16,7 @@ use crate::store::{Alert, AlertThresholds, Webhook};
 
 /// Query of `GET /api/v1/alerts`.
 #[derive(Debug, Deserialize, utoipa::IntoParams)]
+#[into_params(parameter_in = Query)]
 pub struct AlertQuery {
     /// Also the cleared alerts (default: open ones only).
     #[serde(default)]
@@ -59,7 +61,7 @@ pub async fn put_thresholds(
     State(state): State<AppState>,
     Authed(tenant): Authed,
     Path(id): Path<String>,
-    Json(thresholds): Json<AlertThresholds>,
+    JsonObject(thresholds): JsonObject<AlertThresholds>,
 ) -> Result<Json<AlertThresholds>, ApiError> {
     let asset = state
         .store
@@ -93,7 +95,7 @@ pub async fn get_thresholds(
 pub async fn put_webhook(
     State(state): State<AppState>,
     Authed(tenant): Authed,
-    Json(hook): Json<Webhook>,
+    JsonObject(hook): JsonObject<Webhook>,
 ) -> Result<Json<Webhook>, ApiError> {
     check_url(&hook.url).map_err(ApiError::invalid)?;
     if hook.secret.len() < 16 {

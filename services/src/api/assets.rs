@@ -6,6 +6,7 @@ use axum::http::StatusCode;
 use hydrotwin_core::fatigue::CivilDate;
 use hydrotwin_core::fatigue::coverage::RecordingMethod;
 
+use super::json_object::JsonObject;
 use crate::machine_source::resolve_machine;
 use crate::server::auth::Authed;
 use crate::server::{ApiError, AppState};
@@ -91,7 +92,7 @@ pub async fn list(State(state): State<AppState>, Authed(tenant): Authed) -> Resu
 pub async fn create(
     State(state): State<AppState>,
     Authed(tenant): Authed,
-    Json(new): Json<NewAsset>,
+    JsonObject(new): JsonObject<NewAsset>,
 ) -> Result<(StatusCode, Json<Asset>), ApiError> {
     check(&state, &tenant.id, &new).await?;
     let asset = state.store.create_asset(&tenant.id, &new).await?;
@@ -118,7 +119,7 @@ pub async fn update(
     State(state): State<AppState>,
     Authed(tenant): Authed,
     Path(id): Path<String>,
-    Json(new): Json<NewAsset>,
+    JsonObject(new): JsonObject<NewAsset>,
 ) -> Result<Json<Asset>, ApiError> {
     if state.store.asset(&tenant.id, &id).await?.is_none() {
         return Err(ApiError::not_found(format!("asset {id}")));

@@ -11,6 +11,7 @@ use axum::Json;
 use axum::extract::{Path, State};
 use serde::{Deserialize, Serialize};
 
+use super::json_object::JsonObject;
 use crate::server::auth::Authed;
 use crate::server::{ApiError, AppState};
 
@@ -30,7 +31,7 @@ pub async fn put(
     State(state): State<AppState>,
     Authed(tenant): Authed,
     Path(id): Path<String>,
-    Json(body): Json<CalibrationUncertainty>,
+    JsonObject(body): JsonObject<CalibrationUncertainty>,
 ) -> Result<Json<CalibrationUncertainty>, ApiError> {
     if state.store.asset(&tenant.id, &id).await?.is_none() {
         return Err(ApiError::not_found(format!("asset {id}")));

@@ -11,6 +11,7 @@ use axum::http::{HeaderMap, HeaderValue, StatusCode, header};
 use hydrotwin_core::machine::MachineDescription;
 use serde::{Deserialize, Serialize};
 
+use super::json_object::JsonObject;
 use crate::server::auth::Authed;
 use crate::server::{ApiError, AppState};
 use crate::store::{CalibrationJob, CalibrationTrigger, NewCalibration, RunStatus, version_for};
@@ -93,7 +94,7 @@ pub async fn create(
     State(state): State<AppState>,
     Authed(tenant): Authed,
     Path(id): Path<String>,
-    Json(request): Json<CalibrationRequest>,
+    JsonObject(request): JsonObject<CalibrationRequest>,
 ) -> Result<(StatusCode, HeaderMap, Json<CalibrationView>), ApiError> {
     let asset = state
         .store

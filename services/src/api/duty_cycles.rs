@@ -18,6 +18,7 @@ use crate::telemetry::check_epoch_span;
 
 /// Query of an upload.
 #[derive(Clone, Debug, Default, Deserialize, utoipa::IntoParams)]
+#[into_params(parameter_in = Query)]
 pub struct UploadQuery {
     /// Start of the first sample, epoch s, 1970..2200 (CSV with `time_s`;
     /// default: the end of the asset's timeline, i.e. the upload time or
@@ -103,7 +104,9 @@ fn prepare(
 }
 
 #[utoipa::path(post, path = "/api/v1/assets/{id}/duty-cycles", params(("id" = String, Path), UploadQuery),
-    request_body(content = String, description = "CSV (text/csv) or JSON columns (application/json)"),
+    request_body(content((String = "text/csv"), (Object = "application/json")),
+        description = "CSV (text/csv: `time_s` or `t`, then channels `<what>_<unit>`) or JSON columns \
+        (application/json: `{\"time_s\": [...], \"channels\": {\"p_lift_a_bar\": [...]}}`)"),
     responses((status = 202, body = Accepted), (status = 422, body = crate::server::ErrorBody),
         (status = 404, body = crate::server::ErrorBody), (status = 409, body = crate::server::ErrorBody)))]
 pub async fn upload(

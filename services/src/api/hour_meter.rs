@@ -8,6 +8,7 @@ use axum::extract::{Path, State};
 use axum::http::StatusCode;
 use hydrotwin_core::fatigue::CivilDate;
 
+use super::json_object::JsonObject;
 use super::life::today;
 use crate::excerpt::excerpt;
 use crate::server::auth::Authed;
@@ -54,7 +55,7 @@ pub async fn add(
     State(state): State<AppState>,
     Authed(tenant): Authed,
     Path(id): Path<String>,
-    Json(reading): Json<HourMeterReading>,
+    JsonObject(reading): JsonObject<HourMeterReading>,
 ) -> Result<(StatusCode, Json<Vec<HourMeterReading>>), ApiError> {
     let asset = state
         .store

@@ -19,6 +19,15 @@ pub struct MachineEntry {
     pub summary: String,
 }
 
+/// A hot spot of a machine and the S-N curve it is counted on.
+#[derive(Clone, Debug, Serialize, utoipa::ToSchema)]
+pub struct MachineHotSpot {
+    /// Hot-spot id (the `{hot_spot}` of the series and rainflow calls).
+    pub hot_spot: String,
+    /// S-N curve spec (`en1993:71`, `iiw:FAT90`, ...).
+    pub curve: String,
+}
+
 /// One machine: its description and what telemetry and fatigue see of it.
 #[derive(Clone, Debug, Serialize, utoipa::ToSchema)]
 pub struct MachineDetail {
@@ -30,7 +39,7 @@ pub struct MachineDetail {
     /// Channels compared with model quantities.
     pub sensor_channels: Vec<String>,
     /// Hot spots with their S-N curves.
-    pub hot_spots: Vec<(String, String)>,
+    pub hot_spots: Vec<MachineHotSpot>,
     pub text: String,
 }
 
@@ -44,7 +53,10 @@ fn detail(name: &str, builtin: bool, format: Format, text: &str, machine: &Machi
         hot_spots: machine
             .hot_spots
             .iter()
-            .map(|h| (h.id.clone(), h.curve.clone()))
+            .map(|h| MachineHotSpot {
+                hot_spot: h.id.clone(),
+                curve: h.curve.clone(),
+            })
             .collect(),
         text: text.to_string(),
     }
@@ -73,7 +85,8 @@ pub async fn list(State(state): State<AppState>, Authed(tenant): Authed) -> Resu
 /// POST /api/v1/machines: a machine file (JSON or TOML; Content-Type
 /// `application/json` or `application/toml`, else sniffed), validated; the
 /// machine's `name` is its key.
-#[utoipa::path(post, path = "/api/v1/machines", request_body(content = String, description = "machine file"),
+#[utoipa::path(post, path = "/api/v1/machines", request_body(content((Object = "application/json"), (String = "application/toml"), (String = "text/plain")),
+        description = "machine file (docs/machine-format.md); text/plain is sniffed"),
     responses((status = 201, body = MachineDetail), (status = 422, body = crate::server::ErrorBody)))]
 pub async fn upload(
     State(state): State<AppState>,

@@ -7,6 +7,7 @@ mod calibration_uncertainty;
 mod calibrations;
 mod duty_cycles;
 mod hour_meter;
+mod json_object;
 mod life;
 mod machine_versions;
 mod machines;

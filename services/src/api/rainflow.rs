@@ -13,6 +13,7 @@ use crate::server::auth::Authed;
 use crate::server::{ApiError, AppState};
 
 #[derive(Clone, Debug, Default, Deserialize, utoipa::IntoParams)]
+#[into_params(parameter_in = Query)]
 pub struct RainflowQuery {
     /// Range bins (default 20).
     pub range_bins: Option<usize>,

@@ -9,6 +9,7 @@ use axum::http::StatusCode;
 use hydrotwin_core::machine::MachineDescription;
 
 use super::calibrations::{MAX_DUTY_CYCLES, check_parameters};
+use super::json_object::JsonObject;
 use crate::server::auth::Authed;
 use crate::server::{ApiError, AppState};
 use crate::store::RecalibrationPolicy;
@@ -41,7 +42,7 @@ pub async fn put_policy(
     State(state): State<AppState>,
     Authed(tenant): Authed,
     Path(id): Path<String>,
-    Json(policy): Json<RecalibrationPolicy>,
+    JsonObject(policy): JsonObject<RecalibrationPolicy>,
 ) -> Result<Json<RecalibrationPolicy>, ApiError> {
     let asset = state
         .store

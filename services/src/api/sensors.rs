@@ -78,7 +78,9 @@ pub async fn names(
 
 #[utoipa::path(get, path = "/api/v1/runs/{id}/sensors/{sensor}/series",
     params(("id" = String, Path), ("sensor" = String, Path), SeriesQuery),
-    responses((status = 200, body = SensorSeriesView), (status = 404, body = crate::server::ErrorBody),
+    responses((status = 200, content((SensorSeriesView = "application/json"), (String = "text/csv")),
+            description = "Measured and modelled series (`format=csv`: as CSV)"),
+        (status = 404, body = crate::server::ErrorBody),
         (status = 409, description = "The run is not done yet", body = crate::server::ErrorBody)))]
 pub async fn series(
     State(state): State<AppState>,

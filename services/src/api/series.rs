@@ -15,6 +15,7 @@ use crate::store::RunStatus;
 
 /// Window, decimation and format.
 #[derive(Clone, Debug, Default, Deserialize, utoipa::IntoParams)]
+#[into_params(parameter_in = Query)]
 pub struct SeriesQuery {
     /// Start of the window, s from the start of the duty cycle.
     pub from_s: Option<f64>,
@@ -96,7 +97,10 @@ pub async fn names(
 
 #[utoipa::path(get, path = "/api/v1/runs/{id}/series/{hot_spot}",
     params(("id" = String, Path), ("hot_spot" = String, Path), SeriesQuery),
-    responses((status = 200, body = SeriesView), (status = 404, body = crate::server::ErrorBody)))]
+    responses((status = 200, content((SeriesView = "application/json"), (String = "text/csv")),
+            description = "The series (`format=csv`: as CSV)"),
+        (status = 404, body = crate::server::ErrorBody),
+        (status = 409, description = "The run is not done yet", body = crate::server::ErrorBody)))]
 pub async fn series(
     State(state): State<AppState>,
     Authed(tenant): Authed,

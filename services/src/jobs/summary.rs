@@ -76,6 +76,21 @@ pub struct HotSpotSummary {
     pub asset_damage: Option<f64>,
 }
 
+/// The schema of a list of `[a, b]` string pairs: arrays of exactly two
+/// strings (utoipa's tuple schema, `prefixItems`, is left out of
+/// OpenAPI 3.0 tooling and of many generated clients).
+fn string_pairs() -> utoipa::openapi::schema::Array {
+    use utoipa::openapi::schema::{ArrayBuilder, ObjectBuilder, Type};
+    ArrayBuilder::new()
+        .items(
+            ArrayBuilder::new()
+                .items(ObjectBuilder::new().schema_type(Type::String))
+                .min_items(Some(2))
+                .max_items(Some(2)),
+        )
+        .build()
+}
+
 /// The summary stored with a run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 pub struct RunSummary {
@@ -84,7 +99,9 @@ pub struct RunSummary {
     pub simulated_time_s: f64,
     pub wall_time_s: f64,
     pub steps: usize,
-    /// Input id -> what drove it (valve, pressure, stroke, signal, scenario).
+    /// Input id -> what drove it (valve, pressure, stroke, signal, scenario),
+    /// as `[input, mode]` pairs.
+    #[schema(schema_with = string_pairs)]
     pub drive_modes: Vec<(String, String)>,
     pub sensors: Vec<SensorSummary>,
     pub hot_spots: Vec<HotSpotSummary>,

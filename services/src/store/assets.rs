@@ -10,18 +10,25 @@ use super::{Store, StoreError, new_id, now_ms};
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 pub struct NewAsset {
     /// Built-in or uploaded machine name.
+    #[schema(example = "cmm-lift")]
     pub machine: String,
+    /// Serial number, 1 to 100 characters.
+    #[schema(example = "SN-1", min_length = 1, max_length = 100)]
     pub serial: String,
-    /// Commissioning date, YYYY-MM-DD.
+    /// Commissioning date, YYYY-MM-DD, years 1900 to 2200.
+    #[schema(example = "2025-03-01", format = Date)]
     pub commissioned: String,
     /// Damage before the service tracked it (Miner sum), default 0.
     #[serde(default)]
+    #[schema(minimum = 0, maximum = 10)]
     pub prior_damage: f64,
     /// Allowed Miner sum, default 1.
     #[serde(default = "one")]
+    #[schema(exclusive_minimum = 0, maximum = 10)]
     pub allowed_damage: f64,
     /// Planned operating hours per calendar day, default 8.
     #[serde(default = "eight")]
+    #[schema(exclusive_minimum = 0, maximum = 24, example = 8)]
     pub hours_per_day: f64,
     /// How the duty not seen by telemetry is recorded (ISO 12482 4.2):
     /// `automatic`, `counters`, `process`, `site_production`, `incomplete` or
