@@ -215,15 +215,13 @@ fn demo_data() -> MemoryDashboardData {
         }],
         payloads: Vec::new(),
     };
-    MemoryDashboardData {
-        tenants: vec![MemoryTenant {
-            api_key: KEY.into(),
-            tenant,
-            fleet,
-            assets: vec![asset],
-            runs: vec![run_view],
-        }],
-    }
+    MemoryDashboardData::new(vec![MemoryTenant {
+        api_key: KEY.into(),
+        tenant,
+        fleet,
+        assets: vec![asset],
+        runs: vec![run_view],
+    }])
 }
 
 /// A twin calibrated every second month while air enters the oil: the bulk

@@ -149,6 +149,30 @@ fn agent() -> ureq::Agent {
     ureq::Agent::new_with_config(ureq::config::Config::builder().http_status_as_error(false).build())
 }
 
+/// The `Cookie` header of a new dashboard session opened with `key`
+/// (`/?key=KEY`, whose redirect sets the session cookie).
+fn session_cookie(server: &Server, key: &str) -> String {
+    let response = login_response(server, key, &[]);
+    assert_eq!(response.status().as_u16(), 303, "login with the key");
+    let set = response.headers()["set-cookie"].to_str().unwrap();
+    set.split(';').next().unwrap().to_string()
+}
+
+/// The answer to `/?key=KEY` (not followed), with extra request headers.
+fn login_response(server: &Server, key: &str, headers: &[(&str, &str)]) -> ureq::http::Response<ureq::Body> {
+    let agent = ureq::Agent::new_with_config(
+        ureq::config::Config::builder()
+            .http_status_as_error(false)
+            .max_redirects(0)
+            .build(),
+    );
+    let mut request = agent.get(format!("{}/?key={key}", server.base));
+    for (name, value) in headers {
+        request = request.header(*name, *value);
+    }
+    request.call().unwrap()
+}
+
 /// Status and body (JSON or text) of a request.
 fn call(method: &str, url: &str, key: Option<&str>, body: Option<(&str, Vec<u8>)>, idem: Option<&str>) -> (u16, Value) {
     let agent = agent();
@@ -156,6 +180,13 @@ fn call(method: &str, url: &str, key: Option<&str>, body: Option<(&str, Vec<u8>)
     let response = match method {
         "GET" => {
             let mut r = agent.get(url);
+            if let Some(a) = &auth {
+                r = r.header("Authorization", a);
+            }
+            r.call()
+        }
+        "DELETE" => {
+            let mut r = agent.delete(url);
             if let Some(a) = &auth {
                 r = r.header("Authorization", a);
             }
@@ -889,7 +920,7 @@ fn recording_downloads_and_sensor_series_match_the_fit() {
     let page = |path: &str, key: &str| {
         let response = agent()
             .get(&format!("{}{path}", server.base))
-            .header("Cookie", &format!("hydrotwin_key={key}"))
+            .header("Cookie", &session_cookie(&server, key))
             .call()
             .unwrap();
         let status = response.status().as_u16();
@@ -1046,7 +1077,7 @@ fn serve_demo_prints_its_key_and_finishes_the_demo_runs() {
         assert!((estimated - m).abs() <= 90.0, "{estimated} kg vs {m} kg");
     }
     assert_eq!(summary["follows_machine"], true, "{summary}");
-    let cookie = format!("hydrotwin_key={key}");
+    let cookie = session_cookie(&server, &key);
     let response = agent()
         .get(&format!("{}/", server.base))
         .header("Cookie", &cookie)
@@ -1493,4 +1524,198 @@ fn healthz_and_reads_stay_fast_during_large_uploads_and_a_machine_build() {
         ms(max)
     );
     assert!(max < Duration::from_millis(500), "max {:.1} ms", ms(max));
+}
+
+/// Keys are listed and revoked from the command line and, with a tenant
+/// admin key, through `/api/v1/keys`; a revoked key stops at once, for the
+/// API and for the dashboard sessions opened with it.
+#[test]
+fn keys_are_listed_and_revoked() {
+    let dir = TempDir::new("keys");
+    let db = dir.database();
+    let key = create_key(&db, "acme");
+    let other = create_key(&db, "globex");
+    let admin = {
+        let out = Command::new(BIN)
+            .args(["keys", "create", "--tenant", "acme", "--admin", "--database", &db])
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8(out.stdout).unwrap().trim().to_string()
+    };
+    let keys = |args: &[&str]| {
+        let out = Command::new(BIN)
+            .arg("keys")
+            .args(args)
+            .args(["--database", &db])
+            .output()
+            .unwrap();
+        (
+            out.status.success(),
+            String::from_utf8(out.stdout).unwrap() + &String::from_utf8_lossy(&out.stderr),
+        )
+    };
+    let (ok, listing) = keys(&["list", "--tenant", "acme"]);
+    assert!(ok, "{listing}");
+    assert_eq!(listing.lines().count(), 3, "a header and two keys:\n{listing}");
+    assert!(!listing.contains(&key[3..]) && !listing.contains("globex"), "{listing}");
+    let (_, all) = keys(&["list"]);
+    assert_eq!(all.lines().count(), 4, "{all}");
+    let (ok, message) = keys(&["revoke", "not-an-id"]);
+    assert!(!ok && message.contains("not a key id"), "{message}");
+
+    let server = Server::start(&db, &[]);
+    // the admin API: a plain key is refused, the admin key lists the tenant's keys
+    assert_eq!(get(&server, "/api/v1/keys", &key).0, 403);
+    let (status, listed) = get(&server, "/api/v1/keys", &admin);
+    assert_eq!(status, 200, "{listed}");
+    let listed = listed.as_array().unwrap().clone();
+    assert_eq!(listed.len(), 2, "{listed:?}");
+    assert!(listed.iter().all(|k| k["tenant"] == "acme"));
+    let (status, created) = call(
+        "POST",
+        &format!("{}/api/v1/keys", server.base),
+        Some(&admin),
+        Some(("application/json", b"{}".to_vec())),
+        None,
+    );
+    assert_eq!(status, 201, "{created}");
+    let new_key = created["key"].as_str().unwrap().to_string();
+    assert_eq!(get(&server, "/api/v1/assets", &new_key).0, 200);
+    // another tenant's key cannot be revoked through this tenant's admin key
+    let (_, everything) = keys(&["list", "--tenant", "globex"]);
+    let globex_id = everything
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split_whitespace()
+        .next()
+        .unwrap()
+        .to_string();
+    let revoke = |id: &str| {
+        call(
+            "DELETE",
+            &format!("{}/api/v1/keys/{id}", server.base),
+            Some(&admin),
+            None,
+            None,
+        )
+        .0
+    };
+    assert_eq!(revoke(&globex_id), 404);
+    assert_eq!(get(&server, "/api/v1/assets", &other).0, 200);
+    assert_eq!(revoke(created["id"].as_str().unwrap()), 204);
+    assert_eq!(get(&server, "/api/v1/assets", &new_key).0, 401);
+
+    // the command line revokes the plain key: its API calls and its dashboard session end
+    let cookie = session_cookie(&server, &key);
+    let page = |cookie: &str| {
+        ureq::Agent::new_with_config(
+            ureq::config::Config::builder()
+                .http_status_as_error(false)
+                .max_redirects(0)
+                .build(),
+        )
+        .get(format!("{}/", server.base))
+        .header("Cookie", cookie)
+        .call()
+        .unwrap()
+        .status()
+        .as_u16()
+    };
+    assert_eq!(page(&cookie), 200);
+    let id = listed.iter().find(|k| k["admin"] == false).unwrap()["id"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    let (ok, message) = keys(&["revoke", &id]);
+    assert!(ok, "{message}");
+    assert_eq!(get(&server, "/api/v1/assets", &key).0, 401);
+    assert_eq!(page(&cookie), 303, "the session of a revoked key is over");
+    let (ok, message) = keys(&["revoke", &id]);
+    assert!(!ok && message.contains("no valid key"), "{message}");
+    let (_, listing) = keys(&["list", "--tenant", "acme"]);
+    let revoked_line = listing.lines().find(|l| l.starts_with(&id)).unwrap();
+    assert!(
+        !revoked_line.trim_end().ends_with('-'),
+        "a revocation time: {revoked_line}"
+    );
+}
+
+/// The dashboard's `?key=` login never reaches the log, even at trace
+/// level; its cookie is a session token, `Secure` with an https public URL.
+#[test]
+fn the_login_key_never_reaches_the_log_and_the_cookie_holds_a_session() {
+    let dir = TempDir::new("login-log");
+    let db = dir.database();
+    let key = create_key(&db, "acme");
+    let log_path = dir.0.join("service.log");
+    let mut child = Command::new(BIN)
+        .args(["serve", "--addr", "127.0.0.1:0", "--database", &db, "--workers", "0"])
+        .args(["--public-url", "https://twin.example.com"])
+        .env("RUST_LOG", "trace")
+        .stdout(Stdio::piped())
+        .stderr(std::fs::File::create(&log_path).unwrap())
+        .spawn()
+        .unwrap();
+    let mut line = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut line)
+        .unwrap();
+    let server = Server {
+        child,
+        base: line.trim().strip_prefix("listening on ").unwrap().to_string(),
+    };
+    for login in [format!("key={key}"), format!("k%65y={key}&x=1")] {
+        let response = agent()
+            .get(format!("{}/assets/a1?{login}", server.base))
+            .call()
+            .unwrap();
+        assert!(response.status().as_u16() < 500);
+    }
+    let response = login_response(&server, &key, &[]);
+    let set = response.headers()["set-cookie"].to_str().unwrap().to_string();
+    assert!(
+        set.starts_with("hydrotwin_session=hts_") && set.contains("; Secure"),
+        "{set}"
+    );
+    assert!(!set.contains(&key[3..]), "{set}");
+    // a wrong key in the address does not reach the log either
+    let wrong = "ht_0123456789abcdef0123456789abcdef0123456789abcdef0123456789abcdef";
+    assert_eq!(login_response(&server, wrong, &[]).status().as_u16(), 401);
+    drop(server);
+    let log = std::fs::read_to_string(&log_path).unwrap();
+    assert!(
+        log.contains("REDACTED"),
+        "the requests were logged at trace level:\n{log}"
+    );
+    assert!(!log.contains(&key[3..]), "the key is in the log:\n{log}");
+    assert!(!log.contains(&wrong[3..]), "the wrong key is in the log");
+}
+
+/// With `--max-auth-failures-per-minute` an address that failed that often
+/// gets 429 with `Retry-After`, even with a valid key, for the rest of the minute.
+#[test]
+fn failed_authentications_are_limited() {
+    let dir = TempDir::new("auth-limit");
+    let db = dir.database();
+    let key = create_key(&db, "acme");
+    let server = Server::start(&db, &["--max-auth-failures-per-minute", "3"]);
+    assert_eq!(get(&server, "/api/v1/assets", &key).0, 200);
+    for _ in 0..3 {
+        assert_eq!(get(&server, "/api/v1/assets", "ht_wrong").0, 401);
+    }
+    let response = agent()
+        .get(format!("{}/api/v1/assets", server.base))
+        .header("Authorization", &format!("Bearer {key}"))
+        .call()
+        .unwrap();
+    assert_eq!(response.status().as_u16(), 429);
+    let wait: u64 = response.headers()["retry-after"].to_str().unwrap().parse().unwrap();
+    assert!((1..=60).contains(&wait), "{wait}");
+    assert_eq!(
+        login_response(&server, &key, &[]).status().as_u16(),
+        429,
+        "the dashboard too"
+    );
 }

@@ -18,6 +18,7 @@ mod recording;
 mod runs;
 mod sensors;
 mod series;
+mod tenant_keys;
 #[cfg(test)]
 mod test_app;
 #[cfg(test)]
@@ -83,6 +84,8 @@ pub fn routes() -> Router<AppState> {
                 .put(recalibration::put_policy)
                 .delete(recalibration::delete_policy),
         )
+        .route("/keys", get(tenant_keys::list).post(tenant_keys::create))
+        .route("/keys/{id}", axum::routing::delete(tenant_keys::revoke))
         .route("/alerts", get(alerts::list))
         .route("/webhook", put(alerts::put_webhook))
         .route("/runs/{id}", get(runs::get_one))

@@ -28,7 +28,7 @@ use utoipa::OpenApi;
     info(
         title = "Hydrotwin service",
         description = "Telemetry in; stress series, rainflow counts and remaining life out. \
-        Every call needs `Authorization: Bearer KEY`; \
+        Every call needs `Authorization: Bearer KEY` (the scheme name in any letter case); \
         errors are `{\"error\": CODE, \"message\": TEXT}`."
     ),
     paths(
@@ -65,6 +65,9 @@ use utoipa::OpenApi;
         super::recalibration::get_policy,
         super::recalibration::put_policy,
         super::recalibration::delete_policy,
+        super::tenant_keys::list,
+        super::tenant_keys::create,
+        super::tenant_keys::revoke,
     ),
     components(schemas(crate::server::ErrorBody))
 )]
@@ -108,6 +111,12 @@ pub const ERRORS: &[ErrorAnswer] = &[
     ErrorAnswer {
         status: 401,
         description: "Missing, malformed or unknown API key (`Authorization: Bearer KEY`)",
+        applies: |_, _| true,
+    },
+    ErrorAnswer {
+        status: 429,
+        description: "Too many failed authentications from this address (when the service limits them); \
+                      `Retry-After` says when to try again",
         applies: |_, _| true,
     },
     ErrorAnswer {

@@ -40,6 +40,16 @@ pub struct ServeArgs {
     /// was off; that time is not simulated).
     #[arg(long, default_value_t = 5.0)]
     pub max_gap_s: f64,
+    /// Answer 429 to a client address for the rest of the minute once it
+    /// has failed this many authentications in it (API keys, dashboard
+    /// logins); without it failures are not limited.
+    #[arg(long)]
+    pub max_auth_failures_per_minute: Option<u32>,
+    /// The URL clients reach the service at, e.g. behind a TLS proxy
+    /// (`https://twin.example.com`): with https the dashboard's session
+    /// cookie is always `Secure`.
+    #[arg(long)]
+    pub public_url: Option<String>,
 }
 
 pub fn run(args: &ServeArgs) -> anyhow::Result<String> {
@@ -60,6 +70,16 @@ pub fn run(args: &ServeArgs) -> anyhow::Result<String> {
     if !(args.max_gap_s.is_finite() && args.max_gap_s > 0.0) {
         anyhow::bail!("--max-gap-s must be positive");
     }
+    if args.max_auth_failures_per_minute == Some(0) {
+        anyhow::bail!("--max-auth-failures-per-minute must be at least 1");
+    }
+    if let Some(url) = &args.public_url
+        && !["http://", "https://"]
+            .iter()
+            .any(|p| url.to_ascii_lowercase().starts_with(p))
+    {
+        anyhow::bail!("--public-url must start with http:// or https://, got {url}");
+    }
     let workers = if args.api_only {
         0
     } else {
@@ -79,6 +99,8 @@ pub fn run(args: &ServeArgs) -> anyhow::Result<String> {
         },
         demo: args.demo,
         lease: Duration::from_secs_f64(args.lease_s),
+        max_auth_failures_per_minute: args.max_auth_failures_per_minute,
+        public_url: args.public_url.clone(),
     };
     let runtime = tokio::runtime::Runtime::new()?;
     runtime.block_on(serve(config, |addr, demo_key| {

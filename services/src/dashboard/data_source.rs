@@ -17,6 +17,20 @@ pub trait DashboardData: Send + Sync + 'static {
     /// The tenant of an API key, `None` when the key is unknown or revoked.
     fn authenticate(&self, api_key: &str) -> impl Future<Output = Result<Option<Tenant>, DataSourceError>> + Send;
 
+    /// Opens a session with an API key: its tenant and a new session token
+    /// (the cookie's value; the data source keeps only its hash), `None`
+    /// when the key is unknown or revoked.
+    fn open_session(
+        &self,
+        api_key: &str,
+    ) -> impl Future<Output = Result<Option<(Tenant, String)>, DataSourceError>> + Send;
+
+    /// The tenant of an open session: not expired, not closed, its key valid.
+    fn session(&self, token: &str) -> impl Future<Output = Result<Option<Tenant>, DataSourceError>> + Send;
+
+    /// Closes a session (logout); the token stops working at once.
+    fn close_session(&self, token: &str) -> impl Future<Output = Result<(), DataSourceError>> + Send;
+
     /// Every asset of the tenant.
     fn fleet(&self, tenant: &Tenant) -> impl Future<Output = Result<FleetView, DataSourceError>> + Send;
 

@@ -2,6 +2,9 @@
 //! It serves the dashboard without a database (browser tests, previews of
 //! exported view models).
 
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
+
 use super::data_source::{DashboardData, DataSourceError};
 use super::view_model::{AssetView, FleetRow, FleetView, RunView, Tenant};
 
@@ -19,9 +22,23 @@ pub struct MemoryTenant {
 #[derive(Clone, Debug, Default)]
 pub struct MemoryDashboardData {
     pub tenants: Vec<MemoryTenant>,
+    /// Open sessions: SHA-256 of the token -> tenant id.
+    sessions: Arc<Mutex<HashMap<String, String>>>,
 }
 
 impl MemoryDashboardData {
+    /// The data of these tenants, no session open.
+    pub fn new(tenants: Vec<MemoryTenant>) -> Self {
+        MemoryDashboardData {
+            tenants,
+            sessions: Arc::default(),
+        }
+    }
+
+    fn sessions(&self) -> std::sync::MutexGuard<'_, HashMap<String, String>> {
+        self.sessions.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
     fn tenant(&self, tenant: &Tenant) -> Option<&MemoryTenant> {
         self.tenants.iter().find(|t| t.tenant.id == tenant.id)
     }
@@ -39,6 +56,31 @@ impl DashboardData for MemoryDashboardData {
             .iter()
             .find(|t| keys_equal(&t.api_key, api_key))
             .map(|t| t.tenant.clone()))
+    }
+
+    async fn open_session(&self, api_key: &str) -> Result<Option<(Tenant, String)>, DataSourceError> {
+        let Some(tenant) = self.authenticate(api_key).await? else {
+            return Ok(None);
+        };
+        let token = format!("hts_{}", &crate::store::new_key()[3..]);
+        self.sessions()
+            .insert(crate::store::sha256_hex(&token), tenant.id.clone());
+        Ok(Some((tenant, token)))
+    }
+
+    async fn session(&self, token: &str) -> Result<Option<Tenant>, DataSourceError> {
+        let id = self.sessions().get(&crate::store::sha256_hex(token)).cloned();
+        Ok(id.and_then(|id| {
+            self.tenants
+                .iter()
+                .find(|t| t.tenant.id == id)
+                .map(|t| t.tenant.clone())
+        }))
+    }
+
+    async fn close_session(&self, token: &str) -> Result<(), DataSourceError> {
+        self.sessions().remove(&crate::store::sha256_hex(token));
+        Ok(())
     }
 
     async fn fleet(&self, tenant: &Tenant) -> Result<FleetView, DataSourceError> {

@@ -39,7 +39,7 @@ pub use fleet_page::fleet_page;
 pub use login_page::login_page;
 pub use memory_data::{MemoryDashboardData, MemoryTenant};
 pub use report_page::{REPORT_SECTIONS, report_page};
-pub use router::router;
+pub use router::{DashboardOptions, router, router_with};
 pub use run_page::run_page;
 pub use session::COOKIE_NAME;
 pub use store_data::{CHART_POINTS, RAINFLOW_BINS, StoreDashboardData, decimated, worst_hot_spot};

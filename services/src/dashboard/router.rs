@@ -1,8 +1,10 @@
 //! The dashboard's routes: `/` (fleet), `/assets/{asset_id}`,
 //! `/runs/{run_id}`, `/runs/{run_id}/recording.rrd` (download), `/login`
-//! and `/logout`. A page opens with the key in the
-//! session cookie, or once with `?key=API_KEY`, which stores the cookie and
-//! redirects to the same page without the key in the address.
+//! and `/logout`. A page opens with a session (its token in the session
+//! cookie), or once with `?key=API_KEY`, which opens a session, stores its
+//! cookie and redirects to the same page without the key in the address.
+//! Logout closes the session. With [`DashboardOptions::failures`] a client
+//! address that failed too many logins gets 429 for the rest of the minute.
 
 use std::sync::Arc;
 
@@ -24,14 +26,35 @@ use super::fleet_page::fleet_page;
 use super::login_page::{login_page, message_page};
 use super::report_page::report_page;
 use super::run_page::run_page;
-use super::session::{clear_cookie, key_from_headers, set_cookie};
+use super::session::{came_over_tls, clear_cookie, set_cookie, token_from_headers};
 use super::view_model::Tenant;
+use crate::server::auth_failures::{AuthFailures, ClientAddress};
 
 /// No scripts, no external resources: styles inline, forms post to this origin.
 const CSP: &str = "default-src 'none'; style-src 'unsafe-inline'; img-src 'self' data:; form-action 'self'; frame-ancestors 'none'; base-uri 'none'";
 
-/// The dashboard router over a data source, to be merged into the service at `/`.
+/// How the dashboard treats sessions and logins.
+#[derive(Clone, Debug, Default)]
+pub struct DashboardOptions {
+    /// The service's public URL is https: session cookies are always `Secure`
+    /// (otherwise only for requests that came over TLS).
+    pub public_https: bool,
+    /// Limit on failed logins per client address (shared with the API's).
+    pub failures: Option<Arc<AuthFailures>>,
+}
+
+/// The dashboard router over a data source, to be merged into the service at
+/// `/`, with default options.
 pub fn router<S, D>(data: Arc<D>) -> Router<S>
+where
+    D: DashboardData,
+    S: Clone + Send + Sync + 'static,
+{
+    router_with(data, DashboardOptions::default())
+}
+
+/// The dashboard router over a data source with `options`.
+pub fn router_with<S, D>(data: Arc<D>, options: DashboardOptions) -> Router<S>
 where
     D: DashboardData,
     S: Clone + Send + Sync + 'static,
@@ -43,8 +66,80 @@ where
         .route("/runs/{run_id}", get(run::<D>))
         .route("/runs/{run_id}/recording.rrd", get(recording::<D>))
         .route("/login", get(login_form).post(login::<D>))
-        .route("/logout", post(logout))
+        .route("/logout", post(logout::<D>))
         .with_state(data)
+        .layer(axum::Extension(Arc::new(options)))
+}
+
+/// What a handler needs to know of the request beyond its path: whether
+/// its cookie must be `Secure`, and who is logging in (for the limit).
+struct Context {
+    secure: bool,
+    client: Option<std::net::IpAddr>,
+    failures: Option<Arc<AuthFailures>>,
+}
+
+impl<S: Send + Sync> axum::extract::FromRequestParts<S> for Context {
+    type Rejection = std::convert::Infallible;
+
+    async fn from_request_parts(parts: &mut axum::http::request::Parts, state: &S) -> Result<Self, Self::Rejection> {
+        let options = parts
+            .extensions
+            .get::<Arc<DashboardOptions>>()
+            .cloned()
+            .unwrap_or_default();
+        let Ok(ClientAddress(client)) = ClientAddress::from_request_parts(parts, state).await;
+        Ok(Context {
+            secure: options.public_https || came_over_tls(&parts.uri, &parts.headers),
+            client,
+            failures: options.failures.clone(),
+        })
+    }
+}
+
+impl Context {
+    /// The page to answer when the client has used up its failed logins.
+    fn blocked(&self) -> Option<Response> {
+        let wait = self.failures.as_ref()?.blocked(self.client?)?;
+        let mut response = html(
+            StatusCode::TOO_MANY_REQUESTS,
+            message_page(
+                "Too many failed logins",
+                &format!(
+                    "Too many failed logins from this address; try again in {} s.",
+                    wait.as_secs().max(1)
+                ),
+                None,
+            ),
+        );
+        response.headers_mut().insert(
+            axum::http::header::RETRY_AFTER,
+            axum::http::HeaderValue::from(wait.as_secs().max(1)),
+        );
+        Some(response)
+    }
+
+    fn failed(&self) {
+        if let (Some(failures), Some(client)) = (&self.failures, self.client) {
+            failures.failed(client);
+        }
+    }
+
+    /// Opens a session with `key`: the redirect to `to` that stores its
+    /// cookie, or the login form with 401 (a counted failure).
+    async fn log_in<D: DashboardData>(&self, data: &D, key: &str, to: &str) -> Response {
+        if let Some(response) = self.blocked() {
+            return response;
+        }
+        match data.open_session(key).await {
+            Ok(Some((_, token))) => redirect(to, Some(set_cookie(&token, self.secure))),
+            Ok(None) => {
+                self.failed();
+                html(StatusCode::UNAUTHORIZED, login_page(Some("That API key is not valid.")))
+            }
+            Err(error) => unavailable(&error),
+        }
+    }
 }
 
 /// `?key=...` on any page.
@@ -61,10 +156,11 @@ struct LoginForm {
 
 async fn fleet<D: DashboardData>(
     State(data): State<Arc<D>>,
+    context: Context,
     headers: HeaderMap,
     Query(query): Query<KeyQuery>,
 ) -> Response {
-    let tenant = match authorize(data.as_ref(), &headers, query, "/".to_string()).await {
+    let tenant = match authorize(data.as_ref(), &context, &headers, query, "/".to_string()).await {
         Ok(tenant) => tenant,
         Err(response) => return response,
     };
@@ -77,11 +173,12 @@ async fn fleet<D: DashboardData>(
 async fn asset<D: DashboardData>(
     State(data): State<Arc<D>>,
     Path(asset_id): Path<String>,
+    context: Context,
     headers: HeaderMap,
     Query(query): Query<KeyQuery>,
 ) -> Response {
     let here = format!("/assets/{}", encode_path_segment(&asset_id));
-    let tenant = match authorize(data.as_ref(), &headers, query, here).await {
+    let tenant = match authorize(data.as_ref(), &context, &headers, query, here).await {
         Ok(tenant) => tenant,
         Err(response) => return response,
     };
@@ -95,11 +192,12 @@ async fn asset<D: DashboardData>(
 async fn report<D: DashboardData>(
     State(data): State<Arc<D>>,
     Path(asset_id): Path<String>,
+    context: Context,
     headers: HeaderMap,
     Query(query): Query<KeyQuery>,
 ) -> Response {
     let here = format!("/assets/{}/report", encode_path_segment(&asset_id));
-    let tenant = match authorize(data.as_ref(), &headers, query, here).await {
+    let tenant = match authorize(data.as_ref(), &context, &headers, query, here).await {
         Ok(tenant) => tenant,
         Err(response) => return response,
     };
@@ -113,11 +211,12 @@ async fn report<D: DashboardData>(
 async fn run<D: DashboardData>(
     State(data): State<Arc<D>>,
     Path(run_id): Path<String>,
+    context: Context,
     headers: HeaderMap,
     Query(query): Query<KeyQuery>,
 ) -> Response {
     let here = format!("/runs/{}", encode_path_segment(&run_id));
-    let tenant = match authorize(data.as_ref(), &headers, query, here).await {
+    let tenant = match authorize(data.as_ref(), &context, &headers, query, here).await {
         Ok(tenant) => tenant,
         Err(response) => return response,
     };
@@ -132,11 +231,12 @@ async fn run<D: DashboardData>(
 async fn recording<D: DashboardData>(
     State(data): State<Arc<D>>,
     Path(run_id): Path<String>,
+    context: Context,
     headers: HeaderMap,
     Query(query): Query<KeyQuery>,
 ) -> Response {
     let here = format!("/runs/{}/recording.rrd", encode_path_segment(&run_id));
-    let tenant = match authorize(data.as_ref(), &headers, query, here).await {
+    let tenant = match authorize(data.as_ref(), &context, &headers, query, here).await {
         Ok(tenant) => tenant,
         Err(response) => return response,
     };
@@ -167,49 +267,42 @@ async fn login_form() -> Response {
     html(StatusCode::OK, login_page(None))
 }
 
-async fn login<D: DashboardData>(State(data): State<Arc<D>>, Form(form): Form<LoginForm>) -> Response {
-    match data.authenticate(form.key.trim()).await {
-        Ok(Some(_)) => redirect("/", Some(set_cookie(form.key.trim()))),
-        Ok(None) => html(StatusCode::UNAUTHORIZED, login_page(Some("That API key is not valid."))),
-        Err(error) => {
-            tracing::error!(%error, "dashboard login");
-            html(
-                StatusCode::INTERNAL_SERVER_ERROR,
-                message_page("Server error", "The dashboard could not check the key.", None),
-            )
-        }
-    }
+async fn login<D: DashboardData>(
+    State(data): State<Arc<D>>,
+    context: Context,
+    Form(form): Form<LoginForm>,
+) -> Response {
+    context.log_in(data.as_ref(), form.key.trim(), "/").await
 }
 
-async fn logout() -> Response {
-    redirect("/login", Some(clear_cookie()))
+async fn logout<D: DashboardData>(State(data): State<Arc<D>>, context: Context, headers: HeaderMap) -> Response {
+    if let Some(token) = token_from_headers(&headers)
+        && let Err(error) = data.close_session(&token).await
+    {
+        return unavailable(&error);
+    }
+    redirect("/login", Some(clear_cookie(context.secure)))
 }
 
 /// The tenant of the request, or the response to send instead: a redirect
-/// that stores a valid `?key=`, the login form for an invalid one, or a
-/// redirect to `/login` without a valid session.
+/// that opens a session for a valid `?key=`, the login form for an invalid
+/// one, or a redirect to `/login` without an open session.
 async fn authorize<D: DashboardData>(
     data: &D,
+    context: &Context,
     headers: &HeaderMap,
     query: KeyQuery,
     here: String,
 ) -> Result<Tenant, Response> {
     if let Some(key) = query.key.map(|k| k.trim().to_string()).filter(|k| !k.is_empty()) {
-        return match data.authenticate(&key).await {
-            Ok(Some(_)) => Err(redirect(&here, Some(set_cookie(&key)))),
-            Ok(None) => Err(html(
-                StatusCode::UNAUTHORIZED,
-                login_page(Some("That API key is not valid.")),
-            )),
-            Err(error) => Err(unavailable(&error)),
-        };
+        return Err(context.log_in(data, &key, &here).await);
     }
-    let Some(key) = key_from_headers(headers) else {
+    let Some(token) = token_from_headers(headers) else {
         return Err(redirect("/login", None));
     };
-    match data.authenticate(&key).await {
+    match data.session(&token).await {
         Ok(Some(tenant)) => Ok(tenant),
-        Ok(None) => Err(redirect("/login", Some(clear_cookie()))),
+        Ok(None) => Err(redirect("/login", Some(clear_cookie(context.secure)))),
         Err(error) => Err(unavailable(&error)),
     }
 }

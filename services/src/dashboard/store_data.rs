@@ -229,6 +229,28 @@ impl DashboardData for StoreDashboardData {
             .map(|t| Tenant { id: t.id, name: t.name }))
     }
 
+    async fn open_session(&self, api_key: &str) -> Result<Option<(Tenant, String)>, DataSourceError> {
+        Ok(self
+            .store
+            .open_session(api_key)
+            .await
+            .map_err(failed)?
+            .map(|(t, token)| (Tenant { id: t.id, name: t.name }, token)))
+    }
+
+    async fn session(&self, token: &str) -> Result<Option<Tenant>, DataSourceError> {
+        Ok(self
+            .store
+            .session_tenant(token)
+            .await
+            .map_err(failed)?
+            .map(|t| Tenant { id: t.id, name: t.name }))
+    }
+
+    async fn close_session(&self, token: &str) -> Result<(), DataSourceError> {
+        self.store.close_session(token).await.map_err(failed)
+    }
+
     async fn fleet(&self, tenant: &Tenant) -> Result<FleetView, DataSourceError> {
         let mut assets = Vec::new();
         for asset in self.store.assets(&tenant.id).await.map_err(failed)? {

@@ -6,33 +6,82 @@ use axum::extract::FromRequestParts;
 use axum::http::StatusCode;
 use axum::http::request::Parts;
 
+use super::auth_failures::ClientAddress;
 use super::error::ApiError;
 use super::state::AppState;
-use crate::store::Tenant;
+use crate::store::{KeyAuth, Tenant};
 
 /// The tenant of the request's key.
 #[derive(Clone, Debug)]
 pub struct Authed(pub Tenant);
 
+/// The request's key, which must be a tenant admin key (else 403).
+#[derive(Clone, Debug)]
+pub struct AdminAuthed(pub KeyAuth);
+
 impl FromRequestParts<AppState> for Authed {
     type Rejection = ApiError;
 
     async fn from_request_parts(parts: &mut Parts, state: &AppState) -> Result<Self, Self::Rejection> {
-        let unauthorized = |m: &str| ApiError::new(StatusCode::UNAUTHORIZED, "unauthorized", m);
-        let header = parts
-            .headers
-            .get(axum::http::header::AUTHORIZATION)
-            .ok_or_else(|| unauthorized("missing Authorization: Bearer KEY"))?;
-        let key = header
-            .to_str()
-            .ok()
-            .and_then(bearer_key)
-            .ok_or_else(|| unauthorized("the Authorization header must be `Bearer KEY`"))?;
-        match state.store.tenant_for_key(key).await? {
-            Some(t) => Ok(Authed(t)),
-            None => Err(unauthorized("unknown API key")),
-        }
+        Ok(Authed(authenticate(parts, state).await?.tenant))
     }
+}
+
+impl FromRequestParts<AppState> for AdminAuthed {
+    type Rejection = ApiError;
+
+    async fn from_request_parts(parts: &mut Parts, state: &AppState) -> Result<Self, Self::Rejection> {
+        let auth = authenticate(parts, state).await?;
+        if !auth.admin {
+            return Err(ApiError::new(
+                StatusCode::FORBIDDEN,
+                "forbidden",
+                "this call needs a tenant admin key (hydrotwin keys create --admin)",
+            ));
+        }
+        Ok(AdminAuthed(auth))
+    }
+}
+
+/// The key of the request, checked; failures count against the client's
+/// address when failed authentications are limited.
+async fn authenticate(parts: &mut Parts, state: &AppState) -> Result<KeyAuth, ApiError> {
+    let Ok(ClientAddress(address)) = ClientAddress::from_request_parts(parts, state).await;
+    let limiter = state.auth.failures.as_deref().zip(address);
+    if let Some((limiter, address)) = limiter
+        && let Some(wait) = limiter.blocked(address)
+    {
+        return Err(too_many_failures(wait));
+    }
+    let unauthorized = |m: &str| {
+        if let Some((limiter, address)) = limiter {
+            limiter.failed(address);
+        }
+        ApiError::new(StatusCode::UNAUTHORIZED, "unauthorized", m)
+    };
+    let Some(header) = parts.headers.get(axum::http::header::AUTHORIZATION) else {
+        return Err(unauthorized("missing Authorization: Bearer KEY"));
+    };
+    let Some(key) = header.to_str().ok().and_then(bearer_key) else {
+        return Err(unauthorized("the Authorization header must be `Bearer KEY`"));
+    };
+    match state.store.key_auth(key).await? {
+        Some(auth) => Ok(auth),
+        None => Err(unauthorized("unknown or revoked API key")),
+    }
+}
+
+/// 429 after too many failed authentications, with the seconds to wait.
+pub fn too_many_failures(wait: std::time::Duration) -> ApiError {
+    ApiError::new(
+        StatusCode::TOO_MANY_REQUESTS,
+        "too_many_failed_authentications",
+        format!(
+            "too many failed authentications from this address; try again in {} s",
+            wait.as_secs().max(1)
+        ),
+    )
+    .with_retry_after(wait)
 }
 
 /// The key of a `Bearer KEY` credential, the scheme in any letter case;

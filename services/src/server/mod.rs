@@ -4,6 +4,7 @@
 //! finishes the requests in flight and leaves unfinished runs to resume.
 
 pub mod auth;
+pub mod auth_failures;
 mod cpu_gate;
 pub mod demo;
 mod demo_twin;
@@ -23,7 +24,7 @@ use tokio::sync::watch;
 
 pub use cpu_gate::CpuGate;
 pub use error::{ApiError, ErrorBody};
-pub use state::{AppState, UploadLimits};
+pub use state::{AppState, AuthPolicy, UploadLimits};
 
 use crate::dashboard::StoreDashboardData;
 use crate::jobs::{Jobs, Metrics, RunLimits};
@@ -43,6 +44,11 @@ pub struct ServeConfig {
     /// Lease on each claimed run (renewed every third of it); a run whose
     /// lease expired is queued again for any replica.
     pub lease: Duration,
+    /// Failed authentications allowed per client address and minute (`None`: no limit).
+    pub max_auth_failures_per_minute: Option<u32>,
+    /// The URL clients reach the service at (behind a proxy); an https one
+    /// makes the dashboard's session cookie `Secure`.
+    pub public_url: Option<String>,
 }
 
 /// The router of the whole service on `state`: the JSON API under /api/v1,
@@ -52,7 +58,13 @@ pub fn router(state: AppState) -> Router {
     let dashboard = Arc::new(StoreDashboardData::new(state.store.clone()));
     Router::new()
         .nest("/api/v1", crate::api::routes())
-        .merge(crate::dashboard::router(dashboard))
+        .merge(crate::dashboard::router_with(
+            dashboard,
+            crate::dashboard::DashboardOptions {
+                public_https: state.auth.public_https,
+                failures: state.auth.failures.clone(),
+            },
+        ))
         .route("/healthz", get(healthz))
         .route("/metrics", get(metrics::metrics))
         .fallback(fallback)
@@ -62,8 +74,57 @@ pub fn router(state: AppState) -> Router {
             state.clone(),
             metrics::count_requests,
         ))
-        .layer(tower_http::trace::TraceLayer::new_for_http())
+        .layer(tower_http::trace::TraceLayer::new_for_http().make_span_with(request_span))
         .with_state(state)
+}
+
+/// The span of a request: method and path, and the query with the value of
+/// every `key` parameter (the dashboard's `?key=API_KEY` login) replaced, so
+/// no API key reaches a log at any level.
+fn request_span(request: &axum::http::Request<axum::body::Body>) -> tracing::Span {
+    tracing::info_span!(
+        "request",
+        method = %request.method(),
+        path = %request.uri().path(),
+        query = %request.uri().query().map(redacted_query).unwrap_or_default(),
+    )
+}
+
+/// `query` with the values of its `key` parameters replaced by `REDACTED`.
+pub fn redacted_query(query: &str) -> String {
+    query
+        .split('&')
+        .map(|pair| match pair.split_once('=') {
+            Some((name, _)) if decoded(name).eq_ignore_ascii_case(b"key") => format!("{name}=REDACTED"),
+            _ => pair.to_string(),
+        })
+        .collect::<Vec<_>>()
+        .join("&")
+}
+
+/// A query-string name as the query extractor reads it: `%XX` and `+` decoded.
+fn decoded(name: &str) -> Vec<u8> {
+    let bytes = name.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        let hex = name.get(i + 1..i + 3).and_then(|h| u8::from_str_radix(h, 16).ok());
+        match (bytes[i], hex) {
+            (b'%', Some(byte)) => {
+                out.push(byte);
+                i += 3;
+            }
+            (b'+', _) => {
+                out.push(b' ');
+                i += 1;
+            }
+            (byte, _) => {
+                out.push(byte);
+                i += 1;
+            }
+        }
+    }
+    out
 }
 
 async fn healthz(axum::extract::State(state): axum::extract::State<AppState>) -> Result<&'static str, ApiError> {
@@ -99,6 +160,7 @@ pub fn app_state(store: Store, workers: usize, run_wall_time: Option<Duration>, 
         metrics,
         limits,
         cpu: CpuGate::per_cpu(),
+        auth: AuthPolicy::default(),
     }
 }
 
@@ -108,6 +170,15 @@ pub async fn serve(config: ServeConfig, ready: impl FnOnce(SocketAddr, Option<&s
     let store = Store::open(&config.database).await?;
     let mut state = app_state(store.clone(), config.workers, config.run_wall_time, config.limits);
     state.jobs = state.jobs.with_lease(config.lease);
+    state.auth = AuthPolicy {
+        failures: config
+            .max_auth_failures_per_minute
+            .map(|n| Arc::new(auth_failures::AuthFailures::per_minute(n))),
+        public_https: config
+            .public_url
+            .as_deref()
+            .is_some_and(|u| u.trim().to_ascii_lowercase().starts_with("https://")),
+    };
     let (stop_tx, stop_rx) = watch::channel(false);
     let pool = match config.workers {
         0 => None,
@@ -124,9 +195,12 @@ pub async fn serve(config: ServeConfig, ready: impl FnOnce(SocketAddr, Option<&s
         false => None,
     };
     ready(addr, demo_key.as_deref());
-    axum::serve(listener, router(state.clone()))
-        .with_graceful_shutdown(shutdown_signal())
-        .await?;
+    axum::serve(
+        listener,
+        router(state.clone()).into_make_service_with_connect_info::<SocketAddr>(),
+    )
+    .with_graceful_shutdown(shutdown_signal())
+    .await?;
     tracing::info!("requests finished; stopping");
     let _ = stop_tx.send(true);
     if let Some(pool) = pool {
@@ -180,4 +254,18 @@ async fn shutdown_signal() {
         _ = term => {}
     }
     tracing::info!("shutdown requested");
+}
+
+#[cfg(test)]
+mod tests {
+    use super::redacted_query;
+
+    #[test]
+    fn the_key_parameter_is_redacted_however_it_is_spelled() {
+        assert_eq!(redacted_query("key=ht_1"), "key=REDACTED");
+        assert_eq!(redacted_query("a=1&key=ht_1&b=2"), "a=1&key=REDACTED&b=2");
+        assert_eq!(redacted_query("%6Bey=ht_1"), "%6Bey=REDACTED");
+        assert_eq!(redacted_query("k%65y=ht_1&from_s=3"), "k%65y=REDACTED&from_s=3");
+        assert_eq!(redacted_query("keys=1&monkey=2"), "keys=1&monkey=2");
+    }
 }

@@ -3,6 +3,7 @@
 use std::sync::Arc;
 
 use super::CpuGate;
+use super::auth_failures::AuthFailures;
 use crate::jobs::{Jobs, Metrics};
 use crate::store::Store;
 
@@ -46,4 +47,15 @@ pub struct AppState {
     pub limits: UploadLimits,
     /// CPU-bound work of the handlers, off the runtime.
     pub cpu: CpuGate,
+    pub auth: AuthPolicy,
+}
+
+/// How clients authenticate beyond their keys.
+#[derive(Clone, Debug, Default)]
+pub struct AuthPolicy {
+    /// Limit on failed authentications per client address (off: `None`).
+    pub failures: Option<Arc<AuthFailures>>,
+    /// The service is reached over https (its public URL says so): the
+    /// dashboard's session cookie is always `Secure`.
+    pub public_https: bool,
 }

@@ -44,6 +44,11 @@ const SQLITE: &[(i64, &str, &str)] = &[
         "upload_timeline",
         include_str!("../../../migrations/sqlite/0008_upload_timeline.sql"),
     ),
+    (
+        9,
+        "key_revocation_and_sessions",
+        include_str!("../../../migrations/sqlite/0009_key_revocation_and_sessions.sql"),
+    ),
 ];
 
 /// `(version, name, SQL)` of every PostgreSQL migration.
@@ -87,6 +92,11 @@ const POSTGRES: &[(i64, &str, &str)] = &[
         8,
         "upload_timeline",
         include_str!("../../../migrations/postgres/0008_upload_timeline.sql"),
+    ),
+    (
+        9,
+        "key_revocation_and_sessions",
+        include_str!("../../../migrations/postgres/0009_key_revocation_and_sessions.sql"),
     ),
 ];
 

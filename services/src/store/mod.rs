@@ -53,7 +53,7 @@ pub use recordings::{RECORDING_CHUNK_BYTES, put_recording_in};
 pub use runs::{Run, RunStatus, run_summary_in};
 pub use sensor_series::{SensorSeries, put_sensor_series_in};
 pub use series::{CHUNK_SAMPLES, decode_f64, encode_f64, series_in};
-pub use tenants::Tenant;
+pub use tenants::{KEY_ID_HEX, KeyAuth, KeyInfo, SESSION_LIFETIME_S, Tenant, is_key_id};
 pub use timeline::{AcceptedUpload, NewUpload, Placed, TimelineEntry, UploadSegment, place_upload_in};
 pub use usage::{HourMeterReading, set_calibration_uncertainty_in};
 
