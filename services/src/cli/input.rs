@@ -7,7 +7,8 @@ use std::path::PathBuf;
 use anyhow::Context;
 use clap::{Args, ValueEnum};
 
-use crate::telemetry::read_table;
+use crate::excerpt::excerpt;
+use crate::telemetry::{TableReader, TelemetryError};
 
 /// Stress unit of the input column.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -38,22 +39,40 @@ pub struct HistoryArgs {
 }
 
 impl HistoryArgs {
-    /// The stress history in MPa.
+    /// The stress history in MPa: the chosen column, read row by row (the
+    /// other columns are checked, not kept).
     pub fn read_mpa(&self) -> anyhow::Result<Vec<f64>> {
         let name = self.input.display().to_string();
-        let mut text = Vec::new();
         if name == "-" {
-            io::stdin().read_to_end(&mut text).context("reading stdin")?;
-        } else {
-            File::open(&self.input)
-                .and_then(|mut f| f.read_to_end(&mut text))
-                .with_context(|| format!("{name}: cannot read"))?;
+            return self.read_mpa_from(io::stdin().lock(), &name);
         }
-        let table = read_table(text.as_slice(), &name)?;
-        let column = table.column_index(self.column.as_deref())?;
-        let mut samples = table.complete_column(column)?;
-        if self.unit == StressUnit::Pa {
-            samples.iter_mut().for_each(|s| *s *= 1e-6);
+        let file = File::open(&self.input).with_context(|| format!("{name}: cannot read"))?;
+        self.read_mpa_from(file, &name)
+    }
+
+    fn read_mpa_from(&self, reader: impl Read, name: &str) -> anyhow::Result<Vec<f64>> {
+        let mut rows = TableReader::new(reader, name)?;
+        let column = rows.column_index(self.column.as_deref())?;
+        let scale = match self.unit {
+            StressUnit::MPa => 1.0,
+            StressUnit::Pa => 1e-6,
+        };
+        let mut row = vec![None; rows.columns().len()];
+        let mut samples = Vec::new();
+        while let Some(line) = rows.next_row(&mut row)? {
+            let value = row[column].ok_or_else(|| TelemetryError::MissingSample {
+                source_name: name.to_string(),
+                line,
+                column: excerpt(&rows.columns()[column]).into_owned(),
+            })?;
+            samples.push(value * scale);
+        }
+        if samples.is_empty() {
+            return Err(TelemetryError::Empty {
+                source_name: name.to_string(),
+                line: rows.first_data_line(),
+            }
+            .into());
         }
         Ok(samples)
     }

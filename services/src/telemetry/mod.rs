@@ -14,4 +14,4 @@ mod table;
 pub use duty_cycle::DutyCycleFile;
 pub use epoch::{EARLIEST_EPOCH_S, LATEST_EPOCH_S, check_epoch_span};
 pub use segments::{Segment, SegmentError, split_at_gaps};
-pub use table::{ChannelTable, TelemetryError, read_table};
+pub use table::{ChannelTable, TableReader, TelemetryError, read_table};
