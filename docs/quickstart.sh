@@ -53,7 +53,7 @@ api "$URL/api/v1/assets/$ASSET/life" | jq -r '.hot_spots[] | "\(.hot_spot): dama
   if .remaining_hours == null then "no damage accrues" else
   "remaining \(.remaining_hours | floor) h, end of life \(.end_of_life // "more than 10000 years away")" end'
 
-# 6. The same on the dashboard: open this link (the key moves into a session cookie).
+# 6. The same on the dashboard: open this link (it opens a session; the cookie holds its token, not the key).
 echo "dashboard: $URL/?key=$KEY"
 # README steps end
 
