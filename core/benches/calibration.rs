@@ -20,11 +20,14 @@
 //! 64 equivalents (element products 19 % and triangular solves 26 % of the
 //! time, one parameter at a time).
 //!
-//! The aerated case (four parameters from a file without air, 10
-//! iterations, 11 runs) measured 150 plain-run equivalents (317 s against
-//! the nominal file's plain run of 2.1 s), with the file's lines still
-//! linearised at 0 bar gauge, where 0.5 % air leaves 28 MPa: each of its
-//! runs took about four times a worn-case run. Over the target.
+//! The aerated case (four parameters from a file without air) is over the
+//! target: with the file's lines still linearised at 0 bar gauge, where
+//! 0.5 % air leaves 28 MPa, it measured 150 plain-run equivalents (317 s, 10
+//! iterations, 11 runs); with the lines at their working pressure and the
+//! air fraction's prior at 0 +- 0.5 % (bounds 0-2 %), 73.7 (134.3 s against
+//! a plain run of 1.82 s; 11 iterations, 21 runs, each about 3.5 plain runs
+//! with the 28 sensitivities): half its trials are rejected steps. The
+//! worn case in the same run: 12.4 (25.5 s against 2.05 s).
 //!
 //! A calibration takes tens of seconds, so this harness times medians of a
 //! few repetitions itself instead of criterion's ten samples: baseline 5
