@@ -5,7 +5,7 @@
 use crate::hyd::accumulator::Accumulator;
 use crate::hyd::check_valve::{CheckValve, CheckValveParams};
 use crate::hyd::directional_valve::{Centre, DirectionalValve, DirectionalValveParams, PortOpenings};
-use crate::hyd::fluid::Fluid;
+use crate::hyd::fluid::{BulkModulus, Fluid};
 use crate::hyd::line::{EndKind, LineEnd, LineParams, TransmissionLine};
 use crate::hyd::load_holding_valve::{LoadHoldingValve, PilotReliefParams};
 use crate::hyd::orifice::{CD_SHARP, InertialOrifice, Opening, OpeningCurve, Orifice, OrificeLaw};
@@ -111,38 +111,54 @@ fn inertial_orifice_jacobians() {
     check(&o, &Signals::new(), &sb, 16);
 }
 
-/// Transmission lines, all three models (linear: exact Jacobians).
+/// Transmission lines, all three models (linear: exact Jacobians), with
+/// the constant-modulus oil and with 0.5 % entrained air at a 50 bar
+/// reference pressure: the derivatives to the oil modulus and the air
+/// fraction included (central differences cannot step below zero air).
 #[test]
 fn line_jacobians_for_all_models() {
-    let fluid = Fluid::seed000_table1();
-    let p = LineParams {
-        length: 2.0,
-        radius: 2e-3,
-        modes: 3,
-        window: true,
-        reference_pressure: 0.0,
-    };
-    for (a, b) in [
-        (EndKind::Volume, EndKind::Volume),
-        (EndKind::Orifice, EndKind::Orifice),
-        (EndKind::Volume, EndKind::Orifice),
-        (EndKind::Orifice, EndKind::Volume),
-    ] {
-        let mut u = Unknowns::new();
-        let pa = u.add("pa", crate::model::Order::First, crate::model::Field::Pressure, 1e6);
-        let pb = u.add("pb", crate::model::Order::First, crate::model::Field::Pressure, 1e6);
-        let line = TransmissionLine::new(
-            "l",
-            &mut u,
-            p,
-            &fluid,
-            LineEnd { node: pa, kind: a },
-            LineEnd { node: pb, kind: b },
+    let aerated = |air_fraction: f64| {
+        Fluid::new(
+            780.0,
+            BulkModulus::EntrainedAir {
+                oil: 1.1e9,
+                air_fraction,
+                kappa: 1.4,
+            },
+            1.6e-4,
         )
-        .unwrap();
-        let n = line.unknowns().len();
-        let sb = StateBox::uniform(n, (-1e6, 1e6), (-1e8, 1e8), (0.0, 0.0));
-        check(&line, &Signals::new(), &sb, 4);
+        .unwrap()
+    };
+    for (fluid, reference_pressure) in [(Fluid::seed000_table1(), 0.0), (aerated(0.005), 50e5)] {
+        let p = LineParams {
+            length: 2.0,
+            radius: 2e-3,
+            modes: 3,
+            window: true,
+            reference_pressure,
+        };
+        for (a, b) in [
+            (EndKind::Volume, EndKind::Volume),
+            (EndKind::Orifice, EndKind::Orifice),
+            (EndKind::Volume, EndKind::Orifice),
+            (EndKind::Orifice, EndKind::Volume),
+        ] {
+            let mut u = Unknowns::new();
+            let pa = u.add("pa", crate::model::Order::First, crate::model::Field::Pressure, 1e6);
+            let pb = u.add("pb", crate::model::Order::First, crate::model::Field::Pressure, 1e6);
+            let line = TransmissionLine::new(
+                "l",
+                &mut u,
+                p,
+                &fluid,
+                LineEnd { node: pa, kind: a },
+                LineEnd { node: pb, kind: b },
+            )
+            .unwrap();
+            let n = line.unknowns().len();
+            let sb = StateBox::uniform(n, (-1e6, 1e6), (-1e8, 1e8), (0.0, 0.0));
+            check(&line, &Signals::new(), &sb, 4);
+        }
     }
 }
 
