@@ -162,7 +162,8 @@ impl Sensitivities {
     }
 
     /// Advances every sensitivity over an accepted step (module docs): one
-    /// pass over the elements and one multi-column solve for all parameters.
+    /// pass over the elements and one multi-column solve for the parameters
+    /// that are not dormant (see [`Self::dormant`]).
     pub(crate) fn advance(
         &mut self,
         step: &StepInputs,
@@ -184,19 +185,24 @@ impl Sensitivities {
             .map_err(|f| f.into_error(model, state.t))?;
         let n = self.n;
         let np = self.parameters.len();
-        if np == 0 {
+        // a sensitivity that is zero and not driven this step stays zero
+        // (a lift's mass before it is picked up): only the others are carried
+        let active: Vec<usize> = (0..np).filter(|&k| !self.dormant(k, model, t_eval)).collect();
+        let na = active.len();
+        if na == 0 {
             return Ok(());
         }
         let ctx = EvalContext {
             t: t_eval,
             signals: &model.signals,
         };
+        // scratch columns are compact: column j holds parameter active[j]
         let [pu, pv, pa] = &mut self.predicted;
-        for k in 0..np {
+        for (j, &k) in active.iter().enumerate() {
             for i in 0..n {
-                let g = k * n + i;
+                let (g, c) = (k * n + i, j * n + i);
                 let (su, sv, sa, w) = (self.u[g], self.v[g], self.a[g], self.aux[g]);
-                (pu[g], pv[g], pa[g]) = match order[i] {
+                (pu[c], pv[c], pa[c]) = match order[i] {
                     Order::Second => (
                         su + h * sv + h * h * (0.5 - p2.beta) * w,
                         sv + h * (1.0 - p2.gamma) * w,
@@ -207,9 +213,13 @@ impl Sensitivities {
                 };
             }
         }
-        self.rhs.fill(0.0);
-        newton.asm.add_products_many(model, [pu, pv, pa], np, &mut self.rhs);
-        for k in 0..np {
+        let m = na * n;
+        let rhs = &mut self.rhs[..m];
+        rhs.fill(0.0);
+        newton
+            .asm
+            .add_products_many(model, [&pu[..m], &pv[..m], &pa[..m]], na, rhs);
+        for (j, &k) in active.iter().enumerate() {
             for term in &self.parameters[k].terms {
                 let weight = term.weight.map_or(1.0, |w| w.at(&model.signals, t_eval));
                 if weight == 0.0 {
@@ -228,48 +238,65 @@ impl Sensitivities {
                 element.parameter_residual(&ctx, &local_state, term.parameter, &mut self.local);
                 for (id, d) in ids.iter().zip(&self.local) {
                     if !newton.asm.is_replaced(id.0) {
-                        self.rhs[k * n + id.0] += weight * term.factor * d;
+                        rhs[j * n + id.0] += weight * term.factor * d;
                     }
                 }
             }
         }
         let specs = model.unknowns.specs();
-        for k in 0..np {
+        for j in 0..na {
             for i in 0..n {
-                let g = k * n + i;
-                self.rhs[g] = if newton.asm.is_replaced(i) {
+                let c = j * n + i;
+                rhs[c] = if newton.asm.is_replaced(i) {
                     // prescribed: the row is (u_i - g) / scale_i, so d = -s*
-                    -pu[g] / specs[i].scale
+                    -pu[c] / specs[i].scale
                 } else {
-                    -self.rhs[g]
+                    -rhs[c]
                 };
             }
         }
-        if !newton.solve_many_unscaled(&mut self.rhs, np) || self.rhs.iter().any(|x| !x.is_finite()) {
-            let k = (0..np)
-                .find(|&k| self.rhs[k * n..(k + 1) * n].iter().any(|x| !x.is_finite()))
+        if !newton.solve_many_unscaled(rhs, na) || rhs.iter().any(|x| !x.is_finite()) {
+            let j = (0..na)
+                .find(|&j| rhs[j * n..(j + 1) * n].iter().any(|x| !x.is_finite()))
                 .unwrap_or(0);
             return Err(SolveError::NotFinite {
                 time: state.t,
-                unknown: format!("(sensitivity to {})", self.parameters[k].name),
+                unknown: format!("(sensitivity to {})", self.parameters[active[j]].name),
             });
         }
-        let d = &self.rhs;
-        for k in 0..np {
+        let d = &*rhs;
+        for (j, &k) in active.iter().enumerate() {
             for i in 0..n {
-                let g = k * n + i;
+                let (g, c) = (k * n + i, j * n + i);
                 let (su_old, w_old) = (self.u[g], self.aux[g]);
-                self.u[g] = pu[g] + d[g];
-                self.v[g] = pv[g] + coefficients.v[i] * d[g];
-                self.a[g] = pa[g] + coefficients.a[i] * d[g];
+                self.u[g] = pu[c] + d[c];
+                self.v[g] = pv[c] + coefficients.v[i] * d[c];
+                self.a[g] = pa[c] + coefficients.a[i] * d[c];
                 self.aux[g] = match order[i] {
-                    Order::Second => d[g] / (p2.beta * h * h),
+                    Order::Second => d[c] / (p2.beta * h * h),
                     Order::First => (self.u[g] - su_old - h * (1.0 - p1.gamma) * w_old) / (p1.gamma * h),
                     Order::Algebraic => 0.0,
                 };
             }
         }
         Ok(())
+    }
+
+    /// True when sensitivity `k` is zero with its rates and no term of its
+    /// parameter acts at `t` (every term weighted by a signal that is zero
+    /// there): the step leaves it zero.
+    fn dormant(&self, k: usize, model: &Model, t: f64) -> bool {
+        let n = self.n;
+        let range = k * n..(k + 1) * n;
+        let zero = |x: &[f64]| x[range.clone()].iter().all(|&v| v == 0.0);
+        self.parameters[k]
+            .terms
+            .iter()
+            .all(|term| term.weight.is_some_and(|w| w.at(&model.signals, t) == 0.0))
+            && zero(&self.u)
+            && zero(&self.v)
+            && zero(&self.a)
+            && zero(&self.aux)
     }
 
     /// Carries the sensitivities of rotation vector `idx` through its
