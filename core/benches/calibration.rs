@@ -10,24 +10,20 @@
 //! (baseline, same process). Target (issue "The twin follows the real
 //! machine", 2 of 2): under 20 plain-run equivalents of wall time.
 //!
-//! Measured (release, the 2 shared cores also running a CI build): plain run
-//! median 2.58 s, calibration median 46.1 s = 17.9 plain-run equivalents
-//! (5 iterations, 6 runs; the estimates are bit for bit those of the test
-//! profile). With the four parameters the target names, on this truth that
-//! differs in seven, it took 10.7 equivalents but ended biased (friction on
-//! its bound), which is why the bench fits all seven. In the dev profile
-//! before the sensitivities were batched over parameters a calibration took
-//! 64 equivalents (element products 19 % and triangular solves 26 % of the
-//! time, one parameter at a time).
-//!
-//! The aerated case (four parameters from a file without air) is over the
-//! target: with the file's lines still linearised at 0 bar gauge, where
-//! 0.5 % air leaves 28 MPa, it measured 150 plain-run equivalents (317 s, 10
-//! iterations, 11 runs); with the lines at their working pressure and the
-//! air fraction's prior at 0 +- 0.5 % (bounds 0-2 %), 73.7 (134.3 s against
-//! a plain run of 1.82 s; 11 iterations, 21 runs, each about 3.5 plain runs
-//! with the 28 sensitivities): half its trials are rejected steps. The
-//! worn case in the same run: 12.4 (25.5 s against 2.05 s).
+//! Measured (release, the 2 shared cores also running two other builds):
+//! worn case 13.0 plain-run equivalents (33.3 s against a plain run of
+//! 2.56 s; 5 iterations, 6 runs). Aerated case 27.8 in the same run (64.7 s
+//! against 2.32 s; 5 iterations, 8 runs), 19.9 in a single quieter
+//! measurement (30.2 s against 1.51 s). Before the trust-region damping,
+//! the air fraction's start at 0.1 % and the dormant sensitivities, the
+//! aerated case took 73.7 (11 iterations, 21 runs, half of them rejected
+//! trials, six iterations creeping up from zero air) and the worn case 12.4.
+//! Each run with its 27 to 31 sensitivities costs 2.5 to 3 plain runs: the
+//! products of the element matrices with every sensitivity, the solves and
+//! one factorisation per accepted step. With the four parameters the target
+//! names, on the worn truth that differs in seven, an earlier measurement
+//! took 10.7 equivalents but ended biased (friction on its bound), which is
+//! why the bench fits all seven there.
 //!
 //! A calibration takes tens of seconds, so this harness times medians of a
 //! few repetitions itself instead of criterion's ten samples: baseline 5

@@ -800,8 +800,8 @@ fn calibrate_writes_a_machine_file_that_loads() {
     json(&loaded);
 }
 
-/// Bad calibration input: an unknown path, bounds that exclude the prior, a
-/// parameter no recorded channel observes, an iteration cap that stops the
+/// Bad calibration input: an unknown path, bounds that exclude the prior or
+/// the start, a parameter no recorded channel observes, an iteration cap that stops the
 /// fit: an error naming the parameter (a file's faults one per line), and
 /// no file written.
 #[test]
@@ -824,6 +824,13 @@ fn calibrate_errors_name_the_parameter_and_write_nothing() {
             ),
             vec![],
             "exclude the prior mean 3",
+        ),
+        (
+            with(
+                "[[calibration.parameters]]\npath = \"hydraulics.components.line-1.loss_factor\"\nmin = 0.5\nmax = 2.0\nstart = 5.0",
+            ),
+            vec![],
+            "the start 5 lies outside the bounds [0.5, 2]",
         ),
         (
             with("[[calibration.parameters]]\npath = \"sensors.x-lift.offset\"\nmin = -5.0\nmax = 5.0"),

@@ -44,6 +44,14 @@ pub struct CalibrationParameterSpec {
     /// Prior knowledge of the value (file units); none: bounds only.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub prior: Option<PriorSpec>,
+    /// Where the fit begins (file units, within the bounds); none: the
+    /// file's value. For a value whose file figure is a degenerate limit,
+    /// such as no free air at all in the oil: an air-free model cavitates
+    /// into negative absolute pressure, where the derivative of the
+    /// pressures to the first trace of air is that of a vacuum bubble, and
+    /// Gauss-Newton steps from zero grow by a factor of a few per iteration.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub start: Option<f64>,
     /// The last calibration's estimate (also written at `path`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub estimate: Option<f64>,
@@ -120,6 +128,14 @@ pub(crate) fn validate(description: &MachineDescription, faults: &mut Faults) {
                     "the file's value {value} lies outside the bounds [{}, {}]",
                     p.min, p.max
                 ),
+            );
+        }
+        if let Some(start) = p.start
+            && !(p.min..=p.max).contains(&start)
+        {
+            faults.push(
+                &location,
+                format!("the start {start} lies outside the bounds [{}, {}]", p.min, p.max),
             );
         }
         if let Some(prior) = p.prior {

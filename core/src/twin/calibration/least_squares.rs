@@ -6,8 +6,13 @@
 //! weighted residuals `r` (each already divided by its channel's noise).
 //! A step solves `(A + lambda diag(A)) dx = -g` with `A = J_s^T J_s + P`,
 //! `g = J_s^T r + p` in scaled coordinates (`J_s = J diag(scale)`, `P`, `p`
-//! the prior's terms) and is clipped to the bounds; a step that lowers the
-//! cost is kept and `lambda` shrinks, otherwise `lambda` grows. Converged
+//! the prior's terms), with `lambda` chosen so that the step stays in a
+//! trust region `|diag(A)^(1/2) dx| <= delta` (Moré 1978), and is clipped to
+//! the bounds; a step that lowers the cost is kept, and the region grows
+//! where the linear model predicted the decrease well and shrinks where it
+//! did not; a rejected step shrinks it to the minimum of the parabola along
+//! that step, so that a cost made rough by the adaptive solver's step
+//! sequence costs a trial or two rather than one per tenfold damping. Converged
 //! when the relative cost change falls below `cost_tolerance` or every
 //! parameter moves by less than `step_tolerance` of its standard error. The
 //! covariance is `A^-1` at the optimum, scaled by the reduced chi-square of
@@ -40,6 +45,9 @@ pub(crate) struct Settings {
     /// ... nor one predicted to lower it by less than this share of it
     /// (the resolution of a cost computed by an adaptive solver).
     pub cost_resolution: f64,
+    /// ... nor a Gauss-Newton step within this many standard errors in
+    /// every parameter: both are taken unchecked and end the minimisation.
+    pub unchecked_step: f64,
 }
 
 /// One parameter's box, prior and scale.
@@ -107,11 +115,98 @@ fn normal_equations(theta: &[f64], res: &Residuals, bounds: &[Bounds]) -> (DMatr
     (a, g)
 }
 
+/// `A^-1` over the parameters the cost depends on at this point; a
+/// parameter without any (a zero row and column, e.g. the pick-up time of
+/// a lift whose mass sits at zero) gets an infinite variance and no
+/// covariance instead of making the whole inverse fail.
 fn invert(a: &DMatrix<f64>) -> Option<DMatrix<f64>> {
-    a.clone()
+    let np = a.nrows();
+    let largest = (0..np).map(|k| a[(k, k)].abs()).fold(0.0, f64::max);
+    let kept: Vec<usize> = (0..np).filter(|&k| a[(k, k)] > 1e-14 * largest).collect();
+    let sub = DMatrix::from_fn(kept.len(), kept.len(), |i, j| a[(kept[i], kept[j])]);
+    let inverse = sub
+        .clone()
         .cholesky()
         .map(|c| c.inverse())
-        .or_else(|| a.clone().try_inverse())
+        .or_else(|| sub.try_inverse())?;
+    let mut full = DMatrix::zeros(np, np);
+    for k in 0..np {
+        full[(k, k)] = f64::INFINITY;
+    }
+    for (i, &ki) in kept.iter().enumerate() {
+        for (j, &kj) in kept.iter().enumerate() {
+            full[(ki, kj)] = inverse[(i, j)];
+        }
+    }
+    Some(full)
+}
+
+/// Trials of one iteration before it gives up (each a whole evaluation).
+const MAX_TRIALS: usize = 10;
+
+/// The damping of the Gauss-Newton step (a regularisation only).
+const LAMBDA_MIN: f64 = 1e-9;
+
+/// `D = diag(A)^(1/2)`, floored: the scaling of the damping and the region.
+fn damping_diagonal(a: &DMatrix<f64>) -> Vec<f64> {
+    (0..a.nrows()).map(|k| a[(k, k)].max(1e-12)).collect()
+}
+
+/// `|D dx|`.
+fn scaled_length(a: &DMatrix<f64>, dx: &DVector<f64>) -> f64 {
+    damping_diagonal(a)
+        .iter()
+        .zip(dx.iter())
+        .map(|(d, x)| d * x * x)
+        .sum::<f64>()
+        .sqrt()
+}
+
+/// `dx = -(A + lambda D^2)^-1 g`.
+fn damped_step(a: &DMatrix<f64>, g: &DVector<f64>, lambda: f64) -> Option<DVector<f64>> {
+    let mut damped = a.clone();
+    for (k, d) in damping_diagonal(a).into_iter().enumerate() {
+        damped[(k, k)] += lambda * d;
+    }
+    damped.cholesky().map(|c| c.solve(&(-g)))
+}
+
+/// The Levenberg-Marquardt step of length at most `delta` in the norm
+/// `|D dx|` (Moré, "The Levenberg-Marquardt algorithm: implementation and
+/// theory", Lecture Notes in Mathematics 630, 1978): the Gauss-Newton step
+/// when it is inside, else the damping `lambda` that puts it on the
+/// boundary to within 10 %, found by bisection in `ln lambda` (a few tens of
+/// Cholesky factorisations of the small normal matrix, nothing next to an
+/// evaluation).
+fn trust_region_step(a: &DMatrix<f64>, g: &DVector<f64>, delta: f64) -> Option<DVector<f64>> {
+    let step = damped_step(a, g, LAMBDA_MIN)?;
+    if scaled_length(a, &step) <= delta {
+        return Some(step);
+    }
+    let (mut lo, mut hi) = (LAMBDA_MIN, 1.0);
+    let mut inside = damped_step(a, g, hi)?;
+    while scaled_length(a, &inside) > delta {
+        lo = hi;
+        hi *= 10.0;
+        if hi > 1e12 {
+            return Some(inside);
+        }
+        inside = damped_step(a, g, hi)?;
+    }
+    for _ in 0..60 {
+        if scaled_length(a, &inside) >= 0.9 * delta {
+            break;
+        }
+        let mid = (lo * hi).sqrt();
+        let s = damped_step(a, g, mid)?;
+        if scaled_length(a, &s) > delta {
+            lo = mid;
+        } else {
+            hi = mid;
+            inside = s;
+        }
+    }
+    Some(inside)
 }
 
 /// Minimises the cost from `theta0` (inside the bounds).
@@ -133,38 +228,55 @@ pub(crate) fn minimize<E>(
     if let Some(k) = observability.iter().position(|&o| o.is_nan() || o <= 1e-9) {
         return Err(Failure::Unobserved(k));
     }
-    let mut lambda = 1e-3;
+    let mut radius: Option<f64> = None;
     let mut last_step = vec![f64::INFINITY; np];
     for iteration in 1..=settings.max_iterations {
         let (a, g) = normal_equations(&theta, &res, bounds);
         let sigma: Vec<f64> = invert(&a).map_or(vec![f64::INFINITY; np], |c| {
             (0..np).map(|k| c[(k, k)].max(0.0).sqrt()).collect()
         });
-        let mut accepted = false;
-        for _ in 0..10 {
-            let mut damped = a.clone();
-            for k in 0..np {
-                damped[(k, k)] += lambda * a[(k, k)].max(1e-12);
-            }
-            let Some(dx) = damped.clone().cholesky().map(|c| c.solve(&(-&g))) else {
-                lambda *= 10.0;
-                continue;
-            };
+        let clipped = |dx: &DVector<f64>| -> (Vec<f64>, DVector<f64>) {
             let trial: Vec<f64> = (0..np)
                 .map(|k| (theta[k] + bounds[k].scale * dx[k]).clamp(bounds[k].min, bounds[k].max))
                 .collect();
-            // the decrease the linear model predicts for the clipped step: a
-            // change of the cost below one unit of chi-square is noise
             let step = DVector::from_iterator(np, (0..np).map(|k| (trial[k] - theta[k]) / bounds[k].scale));
-            let predicted = -(2.0 * g.dot(&step) + (&a * &step).dot(&step));
-            if predicted < settings.cost_floor.max(settings.cost_resolution * cost) {
-                // below the cost's resolution a trial cannot confirm the step,
-                // but the linear model (exact sensitivities of the smooth
-                // dependence) still points to the minimum: take it unchecked
-                return Ok(finish(trial, &res, bounds, cost_before, cost, iteration));
+            (trial, step)
+        };
+        // the decrease the linear model predicts for a (clipped) step
+        let predicted = |step: &DVector<f64>| -(2.0 * g.dot(step) + (&a * step).dot(step));
+        let Some(gauss_newton) = damped_step(&a, &g, LAMBDA_MIN) else {
+            return Ok(finish(theta, &res, bounds, cost_before, cost, iteration));
+        };
+        let (gn_trial, gn_step) = clipped(&gauss_newton);
+        // (a parameter the cost does not depend on here takes no step)
+        let within_band = (0..np).all(|k| {
+            if sigma[k].is_finite() {
+                gn_step[k].abs() < settings.unchecked_step * sigma[k]
+            } else {
+                gn_step[k] == 0.0
             }
+        });
+        if within_band {
+            // the linear model's minimum is within the estimates' bands
+            return Ok(finish(gn_trial, &res, bounds, cost_before, cost, iteration));
+        }
+        if predicted(&gn_step) < settings.cost_floor.max(settings.cost_resolution * cost) {
+            // below the cost's resolution a trial cannot confirm the step,
+            // but the linear model (exact sensitivities of the smooth
+            // dependence) still points to the minimum: take it unchecked
+            return Ok(finish(gn_trial, &res, bounds, cost_before, cost, iteration));
+        }
+        let mut delta = *radius.get_or_insert_with(|| scaled_length(&a, &gauss_newton));
+        let mut accepted = false;
+        for _ in 0..MAX_TRIALS {
+            let Some(dx) = trust_region_step(&a, &g, delta) else {
+                break;
+            };
+            let (trial, step) = clipped(&dx);
+            let expected = predicted(&step);
             let trial_res = evaluate(&trial, true).map_err(Failure::Evaluation)?;
             let trial_cost = sum_squares(&trial_res.r) + prior_cost(&trial, bounds);
+            let length = scaled_length(&a, &step);
             if trial_cost.is_finite() && trial_cost <= cost {
                 for k in 0..np {
                     // a parameter without a finite standard error has not settled
@@ -175,18 +287,37 @@ pub(crate) fn minimize<E>(
                     };
                 }
                 let change = (cost - trial_cost) / cost.max(1e-300);
+                let rho = (cost - trial_cost) / expected.max(1e-300);
+                // Moré (1978): widen a region the model predicts well, narrow
+                // one it predicts poorly
+                if rho > 0.75 {
+                    delta = delta.max(2.0 * length);
+                } else if rho < 0.25 {
+                    delta = 0.5 * length;
+                }
                 theta = trial;
                 res = trial_res;
                 cost = trial_cost;
-                lambda = (lambda / 3.0).max(1e-9);
                 accepted = true;
                 if change < settings.cost_tolerance || last_step.iter().all(|&s| s < settings.step_tolerance) {
                     return Ok(finish(theta, &res, bounds, cost_before, cost, iteration));
                 }
                 break;
             }
-            lambda *= 5.0;
+            // rejected: the minimum of the parabola through the cost, its
+            // slope at the start and the trial's cost, within [0.1, 0.5] of
+            // the step (Dennis and Schnabel, Numerical Methods for
+            // Unconstrained Optimization, 1983, sec. 6.3.2)
+            let slope = 2.0 * g.dot(&step);
+            let curvature = trial_cost - cost - slope;
+            let t = if trial_cost.is_finite() && curvature > 0.0 {
+                (-slope / (2.0 * curvature)).clamp(0.1, 0.5)
+            } else {
+                0.1
+            };
+            delta = t * length;
         }
+        radius = Some(delta);
         if !accepted {
             // no step lowers the cost: at the minimum to within the model's resolution
             return Ok(finish(theta, &res, bounds, cost_before, cost, iteration));
@@ -295,6 +426,7 @@ mod tests {
             step_tolerance: 1e-6,
             cost_floor: 0.0,
             cost_resolution: 0.0,
+            unchecked_step: 0.0,
         };
         let m = minimize::<()>(&[1.0, 0.2], &bounds, settings, |p, _| {
             let r = t
@@ -329,6 +461,7 @@ mod tests {
             step_tolerance: 1e-9,
             cost_floor: 0.0,
             cost_resolution: 0.0,
+            unchecked_step: 0.0,
         };
         let bounds = [Bounds {
             min: -5.0,
@@ -359,6 +492,44 @@ mod tests {
         }
     }
 
+    /// The trust-region step (Moré 1978): the Gauss-Newton step when it is
+    /// inside the region, else a damped step on the boundary to within 10 %
+    /// that lowers the linear model's cost.
+    #[test]
+    fn the_step_stays_in_its_trust_region() {
+        let a = DMatrix::from_row_slice(3, 3, &[4.0, 1.0, 0.5, 1.0, 3.0, 0.2, 0.5, 0.2, 2.0]);
+        let g = DVector::from_row_slice(&[1.0, -2.0, 0.5]);
+        let gauss_newton = damped_step(&a, &g, LAMBDA_MIN).unwrap();
+        let full = scaled_length(&a, &gauss_newton);
+        let inside = trust_region_step(&a, &g, 2.0 * full).unwrap();
+        assert_eq!(inside, gauss_newton);
+        for share in [0.5, 0.1, 1e-3] {
+            let dx = trust_region_step(&a, &g, share * full).unwrap();
+            let length = scaled_length(&a, &dx);
+            assert!(
+                (0.9 * share * full..=share * full * (1.0 + 1e-12)).contains(&length),
+                "{length} against a region of {}",
+                share * full
+            );
+            assert!(2.0 * g.dot(&dx) + (&a * &dx).dot(&dx) < 0.0, "the model's cost falls");
+        }
+    }
+
+    /// A parameter the cost does not depend on at this point (a zero row
+    /// and column) has an infinite variance and leaves the others' inverse
+    /// as without it.
+    #[test]
+    fn an_unobserved_parameter_does_not_spoil_the_inverse() {
+        let a = DMatrix::from_row_slice(3, 3, &[4.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 2.0]);
+        let inverse = invert(&a).unwrap();
+        assert!(inverse[(1, 1)].is_infinite());
+        // the 2x2 [[4, 1], [1, 2]] has the inverse [[2, -1], [-1, 4]] / 7
+        for (i, j, x) in [(0, 0, 2.0), (0, 2, -1.0), (2, 2, 4.0)] {
+            assert!((inverse[(i, j)] - x / 7.0).abs() < 1e-14, "{i} {j}");
+        }
+        assert_eq!(inverse[(0, 1)], 0.0);
+    }
+
     /// A bound holds the estimate, a prior pulls an unobserved direction, a
     /// parameter nothing depends on is refused.
     #[test]
@@ -369,6 +540,7 @@ mod tests {
             step_tolerance: 1e-8,
             cost_floor: 0.0,
             cost_resolution: 0.0,
+            unchecked_step: 0.0,
         };
         let b = [Bounds {
             min: 0.0,

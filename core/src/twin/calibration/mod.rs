@@ -45,6 +45,14 @@ pub use stress_uncertainty::{propagate, stress_scale_uncertainty};
 /// pursued (measured: such steps fail to lower the cost in most trials).
 const COST_RESOLUTION: f64 = 5e-3;
 
+/// A Gauss-Newton step within this many standard errors in every
+/// parameter is taken without a trial: the estimate is then the linear
+/// model's minimum, within a fraction of its band of the cost's, and a
+/// trial run cannot tell steps that small apart through the adaptive
+/// solver's resolution of the cost (about 0.2 % near the optimum on the
+/// aerated cmm-lift, several times the decrease such a step predicts).
+const UNCHECKED_STEP: f64 = 1.0;
+
 /// Upper bound of a lift's mass, as a share of the payload's rated mass.
 const MAX_LIFT_SHARE: f64 = 2.0;
 
@@ -361,6 +369,7 @@ fn calibrate_inner(
         step_tolerance: 0.05,
         cost_floor: 1.0,
         cost_resolution: COST_RESOLUTION,
+        unchecked_step: UNCHECKED_STEP,
     };
     let run_error = |source: RunError| CalibrationError::Run {
         duty: String::from("(all)"),
@@ -368,7 +377,7 @@ fn calibrate_inner(
     };
     // the estimated lifts' masses join the file's parameters
     let nf = specs.len();
-    let mut theta_start = theta0.clone();
+    let mut theta_start: Vec<f64> = theta0.iter().zip(&specs).map(|(v, s)| s.start.unwrap_or(*v)).collect();
     let mut bounds = bounds;
     let lift_count = problem.lifts.len();
     for k in 0..lift_count {
@@ -531,6 +540,8 @@ fn calibrate_inner(
     for e in &estimates {
         if let Some(spec) = calibrated.calibration.parameters.iter_mut().find(|s| s.path == e.path) {
             spec.estimate = Some(e.estimate);
+            // the value at the path is the estimate now: a next fit begins there
+            spec.start = None;
             spec.standard_error = Some(e.standard_error);
         }
     }
