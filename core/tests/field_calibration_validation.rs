@@ -160,11 +160,10 @@ fn calibrate_on_one_duty_cycle_and_check_on_another(
     for p in &cal.parameters {
         let truth = truth_value(&p.path, get(&nominal, &p.path).unwrap());
         let separable = !cal.warnings.iter().any(|w| w.contains(&p.path));
-        let resolution = offset_resolution(&nominal, &train_made.telemetry, &p.path);
         if separable {
             assert!(
-                (p.estimate - truth).abs() <= 2.0 * p.standard_error + resolution,
-                "{}: {} +- {} (+ {resolution} of the solver's resolution) against the truth's {truth}",
+                (p.estimate - truth).abs() <= 2.0 * p.standard_error,
+                "{}: {} +- {} against the truth's {truth}",
                 p.path,
                 p.estimate,
                 p.standard_error
@@ -173,31 +172,11 @@ fn calibrate_on_one_duty_cycle_and_check_on_another(
     }
 }
 
-/// The solver's resolution of a sensor offset (path `sensors.<id>.offset`),
-/// in the channel's unit, zero for every other path: truth and twin are
-/// solved with the file's relative tolerance, so their pressure levels may
-/// differ by about `rtol` times the level, and an offset, a level itself,
-/// cannot be told more closely than that (the worn machine's p_A: 1e-3 of
-/// a mean 100 bar, 0.10 bar, against a standard error of 0.011 bar from the
-/// noise alone; the estimate lands 0.027 bar low; docs/validation.md).
-fn offset_resolution(
-    nominal: &hydrotwin_core::machine::MachineDescription,
-    telemetry: &hydrotwin_core::twin::DutyCycle,
-    path: &str,
-) -> f64 {
-    let Some(id) = path.strip_prefix("sensors.").and_then(|p| p.strip_suffix(".offset")) else {
-        return 0.0;
-    };
-    let sensor = nominal.sensors.iter().find(|s| s.id == id).expect("the sensor");
-    let values = &telemetry.channel(&sensor.channel).expect("its channel").values;
-    let finite: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
-    nominal.simulation.rtol * finite.iter().map(|v| v.abs()).sum::<f64>() / finite.len() as f64
-}
-
 /// The file's parameters but the air fraction, which the aerated machine's
-/// test below covers. The p_A offset lands 2.6 standard errors low (2.973
-/// +- 0.010 against 3), within the solver's resolution of a level
-/// ([`offset_resolution`]; docs/validation.md).
+/// test below covers. The p_A offset lands 0.027 bar low, 2.6 of its
+/// noise-only standard errors (0.010 bar) and 0.5 of the reported one,
+/// which includes the solver's resolution of a level (0.059 bar;
+/// docs/calibration.md).
 #[test]
 fn calibrated_twin_follows_a_worn_machine_on_a_duty_cycle_it_never_saw() {
     calibrate_on_one_duty_cycle_and_check_on_another(

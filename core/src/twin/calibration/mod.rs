@@ -26,7 +26,9 @@ use std::time::{Duration, Instant};
 
 use thiserror::Error;
 
-use crate::machine::calibration::{Binding, BindingError, CalibrationResultSpec, ChannelFitSpec, PriorSpec, bind, get};
+use crate::machine::calibration::{
+    Binding, BindingError, CalibrationResultSpec, ChannelFitSpec, PriorSpec, SensorTerm, bind, get,
+};
 use crate::machine::{Machine, MachineDescription, MachineError};
 
 use super::cancel::CancelFlag;
@@ -422,7 +424,7 @@ fn calibrate_inner(
     }
     let mut before = None;
     let mut seen: Vec<(Vec<f64>, Vec<evaluation::ChannelStats>)> = Vec::new();
-    let minimum = minimize(&theta_start, &bounds, settings, |theta, jac| {
+    let mut minimum = minimize(&theta_start, &bounds, settings, |theta, jac| {
         let r = problem.evaluate(theta, jac);
         if before.is_none() {
             before = Some(problem.channels.clone());
@@ -471,6 +473,7 @@ fn calibrate_inner(
         })
         .collect();
     let np = specs.len();
+    add_level_resolution(&mut minimum.covariance, &problem.bindings, &machine, duties);
     let se_all: Vec<f64> = (0..minimum.theta.len())
         .map(|k| minimum.covariance[(k, k)].max(0.0).sqrt())
         .collect();
@@ -574,6 +577,40 @@ fn calibrate_inner(
         cost_after: minimum.cost,
         description: calibrated,
     })
+}
+
+/// Adds to each sensor offset's variance the solver's resolution of the
+/// level it shifts: the twin's pressures carry the integrator's error of
+/// up to `rtol` times their value, a systematic error the noise-based
+/// covariance does not see, and an offset, a level itself, cannot be told
+/// more closely than that. Counted as a uniform distribution of half-width
+/// `rtol` times the channel's mean absolute reading (standard uncertainty
+/// `a / sqrt(3)`, JCGM 100:2008, GUM 4.3.7). Measured on the worn cmm-lift:
+/// the p_A offset lands 0.027 bar from the truth's with a noise-only
+/// standard error of 0.010 bar; the half-width there is 1e-3 of 100 bar.
+fn add_level_resolution(
+    covariance: &mut nalgebra::DMatrix<f64>,
+    bindings: &[Binding],
+    machine: &Machine,
+    duties: &[(String, DutyCycle)],
+) {
+    let rtol = machine.description.simulation.rtol;
+    for (k, binding) in bindings.iter().enumerate() {
+        let Binding::Sensor(SensorTerm::Offset(sensor)) = binding else {
+            continue;
+        };
+        let channel = &machine.sensors[*sensor].channel;
+        let (sum, count) = duties
+            .iter()
+            .filter_map(|(_, d)| d.channel(channel))
+            .flat_map(|c| c.values.iter())
+            .filter(|v| v.is_finite())
+            .fold((0.0, 0usize), |(sum, count), v| (sum + v.abs(), count + 1));
+        if count > 0 {
+            let half_width = rtol * sum / count as f64;
+            covariance[(k, k)] += half_width * half_width / 3.0;
+        }
+    }
 }
 
 /// A run of `description` over `duty` (or its own scenario) with the
