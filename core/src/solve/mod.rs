@@ -24,6 +24,7 @@ mod rotation;
 mod sensitivity;
 mod state;
 mod statics;
+pub mod symmetric_modes;
 pub mod test_models;
 mod transient;
 
