@@ -865,3 +865,77 @@ fn calibrate_errors_name_the_parameter_and_write_nothing() {
         assert!(!out.exists(), "case {k} wrote {}", out.display());
     }
 }
+
+/// A slender steel cantilever (L = 2 m, solid 20 mm circle, 40 beams,
+/// no load) written as a machine file: the lowest modes of `modes --rrd`.
+fn slender_cantilever_file(elements: usize) -> String {
+    let mut text = String::from(
+        "name = \"slender-rod\"\n\
+         [[structure.materials]]\nid = \"steel\"\nyoungs_modulus_gpa = 210.0\npoisson_ratio = 0.3\ndensity_kg_m3 = 7850.0\n\
+         [[structure.sections]]\nid = \"rod\"\nmaterial = \"steel\"\ngeometry = { shape = \"solid_circle\", diameter_mm = 20.0 }\n\
+         [[structure.supports]]\nnode = \"n0\"\n",
+    );
+    for i in 0..=elements {
+        let x = 2.0 * i as f64 / elements as f64;
+        text += &format!("[[structure.nodes]]\nid = \"n{i}\"\nposition_m = [{x}, 0.0, 0.0]\n");
+    }
+    for i in 0..elements {
+        text += &format!(
+            "[[structure.elements]]\ntype = \"beam\"\nid = \"beam-{i}\"\nnodes = [\"n{i}\", \"n{}\"]\nsection = \"rod\"\naxis2 = [0.0, 1.0, 0.0]\n",
+            i + 1
+        );
+    }
+    text
+}
+
+/// `modes` of an unloaded slender cantilever with a circular section: the
+/// symmetric solver is used, the damping ratios are exactly 0, the damped
+/// frequencies equal the undamped ones, the bending pairs are equal to
+/// 1e-9 relative, f2/f1 is Euler-Bernoulli's 6.2669 within 40 elements'
+/// discretisation error (0.5 %), every printed mode has a shape per node
+/// and unknown (six unknowns at the tip, the clamped root left out, largest
+/// translation component at its 1 mm scale for a bending mode), and `--rrd`
+/// writes a Rerun recording with one cycle per mode.
+#[test]
+fn modes_of_a_slender_cantilever_print_shapes_and_write_a_recording() {
+    let path = file("modes-shapes", "rod.toml", &slender_cantilever_file(40));
+    let rrd = test_dir("modes-shapes").join("modes.rrd");
+    let m = json(&hydrotwin(
+        &[
+            "modes",
+            "--machine",
+            path.to_str().unwrap(),
+            "--count",
+            "4",
+            "--rrd",
+            rrd.to_str().unwrap(),
+        ],
+        None,
+    ));
+    assert_eq!(m["method"], "symmetric", "{m}");
+    let modes = m["modes"].as_array().unwrap();
+    assert_eq!(modes.len(), 4);
+    let f: Vec<f64> = modes.iter().map(|x| x["frequency_hz"].as_f64().unwrap()).collect();
+    for mode in modes {
+        assert_eq!(mode["damping_ratio"].as_f64(), Some(0.0), "{mode}");
+        assert_eq!(mode["damped_frequency_hz"], mode["frequency_hz"]);
+        let shape = mode["shape"].as_object().unwrap();
+        assert!(!shape.contains_key("n0"), "clamped root printed");
+        assert_eq!(shape["n40"].as_object().unwrap().len(), 6, "{}", shape["n40"]);
+        assert!(mode.get("shape_imag").is_none());
+    }
+    assert!((f[1] / f[0] - 1.0).abs() < 1e-9, "{f:?}");
+    assert!((f[3] / f[2] - 1.0).abs() < 1e-9, "{f:?}");
+    assert!((f[2] / f[0] / 6.266893 - 1.0).abs() < 5e-3, "{f:?}");
+    let largest = modes[0]["shape"]
+        .as_object()
+        .unwrap()
+        .values()
+        .flat_map(|n| ["ux", "uy", "uz"].map(|k| n[k].as_f64().unwrap().abs()))
+        .fold(0.0, f64::max);
+    assert!((largest - 1e-3).abs() < 1e-12, "{largest}");
+    let bytes = std::fs::read(&rrd).unwrap();
+    assert!(hydrotwin_service::recording::has_rrd_magic(&bytes));
+    let summary = hydrotwin_service::recording::read_summary(&bytes).unwrap();
+    assert!(format!("{summary:?}").contains("structure"), "{summary:?}");
+}

@@ -8,6 +8,7 @@ mod input;
 mod keys;
 mod machine_arg;
 mod machines;
+mod mode_recording;
 mod modes;
 mod progress;
 mod rainflow;
@@ -46,7 +47,7 @@ pub enum Command {
     Simulate(SimulateArgs),
     /// Static equilibrium of a machine: node positions, element outputs, pressures (JSON).
     Statics(StaticsArgs),
-    /// Natural frequencies and damping ratios of a machine linearised at equilibrium (JSON).
+    /// Natural frequencies, damping ratios and mode shapes of a machine linearised at equilibrium (JSON; --rrd for a Rerun recording of the shapes).
     Modes(ModesArgs),
     /// Calibrate a machine file's parameters (friction, bulk modulus, losses, sensor offsets) to telemetry.
     Calibrate(Box<CalibrateArgs>),
