@@ -866,9 +866,9 @@ fn calibrate_errors_name_the_parameter_and_write_nothing() {
     }
 }
 
-/// A slender steel cantilever (L = 2 m, solid 20 mm circle, 40 beams,
-/// no load) written as a machine file: the lowest modes of `modes --rrd`.
-fn slender_cantilever_file(elements: usize) -> String {
+/// A slender steel cantilever (solid 20 mm circle, along x from the
+/// clamped node n0, no load) written as a machine file.
+fn slender_cantilever_file(elements: usize, length_m: f64) -> String {
     let mut text = String::from(
         "name = \"slender-rod\"\n\
          [[structure.materials]]\nid = \"steel\"\nyoungs_modulus_gpa = 210.0\npoisson_ratio = 0.3\ndensity_kg_m3 = 7850.0\n\
@@ -876,7 +876,7 @@ fn slender_cantilever_file(elements: usize) -> String {
          [[structure.supports]]\nnode = \"n0\"\n",
     );
     for i in 0..=elements {
-        let x = 2.0 * i as f64 / elements as f64;
+        let x = length_m * i as f64 / elements as f64;
         text += &format!("[[structure.nodes]]\nid = \"n{i}\"\nposition_m = [{x}, 0.0, 0.0]\n");
     }
     for i in 0..elements {
@@ -898,7 +898,7 @@ fn slender_cantilever_file(elements: usize) -> String {
 /// writes a Rerun recording with one cycle per mode.
 #[test]
 fn modes_of_a_slender_cantilever_print_shapes_and_write_a_recording() {
-    let path = file("modes-shapes", "rod.toml", &slender_cantilever_file(40));
+    let path = file("modes-shapes", "rod.toml", &slender_cantilever_file(40, 2.0));
     let rrd = test_dir("modes-shapes").join("modes.rrd");
     let m = json(&hydrotwin(
         &[
@@ -938,4 +938,48 @@ fn modes_of_a_slender_cantilever_print_shapes_and_write_a_recording() {
     assert!(hydrotwin_service::recording::has_rrd_magic(&bytes));
     let summary = hydrotwin_service::recording::read_summary(&bytes).unwrap();
     assert!(format!("{summary:?}").contains("structure"), "{summary:?}");
+}
+
+/// `statics` of a cantilever rolled by a tip moment to 1.5 pi
+/// (M = 1.5 pi EI / L, stepped by an input in 10 load steps): the nodes'
+/// rotation vectors are printed reduced to |psi| <= pi (docs/structure.md),
+/// so the tip's 1.5 pi about +z is printed as -pi/2 about z (the same
+/// rotation); a pure moment bends the Reissner beam into an exact circular
+/// arc, so node i turns by 1.5 pi i / 16.
+#[test]
+fn statics_prints_rotation_vectors_reduced_to_at_most_pi() {
+    let (elements, d) = (16, 0.02_f64);
+    let ei = 210e9 * std::f64::consts::PI * d.powi(4) / 64.0;
+    let moment = 1.5 * std::f64::consts::PI * ei;
+    let mut text = slender_cantilever_file(elements, 1.0);
+    let times: Vec<String> = (0..=10).map(|k| format!("{}", k as f64 / 10.0)).collect();
+    text += &format!(
+        "[[structure.elements]]\ntype = \"load\"\nid = \"tip-moment\"\nnode = \"n{elements}\"\nmoment_n_m = [0.0, 0.0, {moment}]\nscale = \"ramp\"\n\
+         [[inputs]]\nid = \"ramp\"\nunit = \"frac\"\nscenario = {{ kind = \"table\", time_s = [{t}], values = [{t}] }}\n",
+        t = times.join(", ")
+    );
+    let path = file("statics-rotation", "rolled.toml", &text);
+    let s = json(&hydrotwin(
+        &["statics", "--machine", path.to_str().unwrap(), "--time", "1.0"],
+        None,
+    ));
+    for node in s["nodes"].as_array().unwrap() {
+        let r: Vec<f64> = node["rotation_vector_rad"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        let norm = r.iter().map(|x| x * x).sum::<f64>().sqrt();
+        assert!(norm <= std::f64::consts::PI + 1e-12, "{node}");
+        let i: f64 = node["id"].as_str().unwrap()[1..].parse().unwrap();
+        let mut angle = 1.5 * std::f64::consts::PI * i / elements as f64;
+        if angle > std::f64::consts::PI {
+            angle -= 2.0 * std::f64::consts::PI;
+        }
+        assert!(
+            (r[2] - angle).abs() < 1e-6 && r[0].abs() < 1e-9 && r[1].abs() < 1e-9,
+            "{node}"
+        );
+    }
 }

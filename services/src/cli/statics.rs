@@ -1,8 +1,14 @@
 //! `hydrotwin statics --machine FILE`: the static equilibrium as JSON —
 //! position and rotation vector of every node, the outputs (stress
 //! resultants, forces, flows) of every element, every pressure.
+//!
+//! Rotation vectors are printed reduced to `|psi| <= pi`
+//! (`hydrotwin_core::math::so3::rescale`: `Psi (psi - 2 pi k) / psi`, the
+//! same rotation), as docs/structure.md says: the solver may hold a node's
+//! total rotation vector beyond pi at an equilibrium reached by load steps.
 
 use clap::Args;
+use hydrotwin_core::math::so3::rescale;
 use serde_json::{Map, Value, json};
 
 use super::equilibrium::equilibrium;
@@ -29,7 +35,9 @@ pub fn run(args: &StaticsArgs) -> anyhow::Result<String> {
         .iter()
         .map(|n| {
             let d: Vec<f64> = n.dofs.translation.iter().map(|id| state.u[id.0]).collect();
-            let r: Vec<f64> = n.dofs.rotation.iter().map(|id| state.u[id.0]).collect();
+            let [a, b, c] = n.dofs.rotation.map(|id| state.u[id.0]);
+            let psi = nalgebra::Vector3::new(a, b, c);
+            let r: Vec<f64> = rescale(&psi).unwrap_or(psi).iter().copied().collect();
             json!({
                 "id": n.id,
                 "position_m": [n.position.x + d[0], n.position.y + d[1], n.position.z + d[2]],
