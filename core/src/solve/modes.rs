@@ -847,6 +847,69 @@ mod tests {
         assert!(modes[0].oscillatory);
     }
 
+    /// The damped oscillator through the state matrix: damped frequency
+    /// `w sqrt(1 - zeta^2)` (Inman eq. 1.36), and its shape is the mass's
+    /// displacement alone, real, at the unknown's scale (the scaling of
+    /// [`ModeShape`]); `count` keeps the lowest modes only.
+    #[test]
+    fn damped_oscillator_has_damped_frequency_and_a_scaled_shape() {
+        let mut model = Model::new();
+        let x = model.unknowns.add("mass.x", Order::Second, Field::Displacement, 1e-3);
+        let ground = model.unknowns.add("ground.x", Order::Second, Field::Displacement, 1e-3);
+        let (m, c, k) = (12.0, 30.0, 4.0e4);
+        model
+            .add_element(Box::new(SpringDamperMass {
+                ids: vec![x, ground],
+                m,
+                c,
+                k,
+            }))
+            .unwrap();
+        model.prescribe(ground, Prescribed::Constant(0.0)).unwrap();
+        let z = vec![0.0; 2];
+        let options = ModesOptions {
+            count: Some(1),
+            method: Method::Auto,
+            shapes: true,
+        };
+        let s = linearized_spectrum_with(&model, 0.0, &z, &z, &z, &options).unwrap();
+        assert_eq!(s.method, Method::StateMatrix);
+        let w = (k / m).sqrt();
+        let zeta = c / (2.0 * (k * m).sqrt());
+        let wd = w * (1.0 - zeta * zeta).sqrt();
+        let mode = &s.modes[0];
+        assert!((mode.damped_frequency_hz * 2.0 * std::f64::consts::PI / wd - 1.0).abs() < 1e-10);
+        let shape = mode.shape.as_ref().unwrap();
+        assert!((shape.re[0] - 1e-3).abs() < 1e-15 && shape.im[0] == 0.0, "{shape:?}");
+        assert_eq!((shape.re[1], shape.im[1]), (0.0, 0.0));
+    }
+
+    /// Without damping the same oscillator is conservative: the symmetric
+    /// problem, damping ratio exactly 0, `w = sqrt(k/m)`.
+    #[test]
+    fn undamped_oscillator_goes_through_the_symmetric_problem() {
+        let mut model = Model::new();
+        let x = model.unknowns.add("mass.x", Order::Second, Field::Displacement, 1e-3);
+        let ground = model.unknowns.add("ground.x", Order::Second, Field::Displacement, 1e-3);
+        let (m, k) = (12.0, 4.0e4);
+        model
+            .add_element(Box::new(SpringDamperMass {
+                ids: vec![x, ground],
+                m,
+                c: 0.0,
+                k,
+            }))
+            .unwrap();
+        model.prescribe(ground, Prescribed::Constant(0.0)).unwrap();
+        let z = vec![0.0; 2];
+        let s = linearized_spectrum(&model, 0.0, &z, &z, &z).unwrap();
+        assert_eq!(s.method, Method::Symmetric);
+        let w = (k / m).sqrt();
+        assert!((s.modes[0].frequency_hz * 2.0 * std::f64::consts::PI / w - 1.0).abs() < 1e-14);
+        assert_eq!(s.modes[0].damping_ratio, 0.0);
+        assert_eq!(s.modes[0].kind, ModeKind::Oscillatory);
+    }
+
     /// An RC pressure node: one real eigenvalue -1/(Rh C), the algebraic tank
     /// unknown eliminated.
     #[test]
