@@ -4,9 +4,12 @@
 
 pub mod alerts;
 pub mod api;
+pub mod calendar;
 pub mod cli;
 pub mod dashboard;
+pub mod domain;
 pub mod excerpt;
+pub mod http;
 pub mod jobs;
 pub mod machine_source;
 pub mod recording;
@@ -14,4 +17,6 @@ pub mod server;
 pub mod store;
 pub mod telemetry;
 pub mod test_prerequisite;
+#[cfg(test)]
+mod testing;
 pub mod twin;

@@ -13,7 +13,7 @@ use std::time::{Duration, Instant};
 use hydrotwin_core::fatigue::{DamageModel, FatigueAccumulator, catalogue};
 use hydrotwin_core::machine::builtin;
 use hydrotwin_core::twin::{self, DriveMode, RunOptions, RunOutput};
-use hydrotwin_service::jobs::HYSTERESIS_MPA;
+use hydrotwin_service::domain::HYSTERESIS_MPA;
 use hydrotwin_service::telemetry::{DutyCycleFile, read_table};
 use hydrotwin_service::test_prerequisite;
 use serde_json::{Value, json};
@@ -1153,7 +1153,7 @@ const REPLAYS: &[Replay] = &[
 #[test]
 fn recorded_machine_duty_cycles_replayed_match_core() {
     use hydrotwin_core::fatigue::{Cycle, RainflowCounter, UsageLog, UsagePeriod, remaining_life};
-    use hydrotwin_service::jobs::LIFE_WINDOW_HOURS;
+    use hydrotwin_service::domain::LIFE_WINDOW_HOURS;
 
     let dir = TempDir::new("machines");
     let db = dir.database();

@@ -12,7 +12,7 @@ pub mod webhook;
 
 use hydrotwin_core::fatigue::CivilDate;
 
-use crate::jobs::asset_life;
+use crate::domain::{LifeError, asset_life};
 use crate::store::{Alert, AlertThresholds, Asset, Store};
 pub use webhook::{DEFAULT_RETRY, Retry, deliver};
 
@@ -40,7 +40,7 @@ async fn conditions(
     asset: &Asset,
     t: &AlertThresholds,
     today: CivilDate,
-) -> Result<Vec<Condition>, String> {
+) -> Result<Vec<Condition>, LifeError> {
     let mut out = Vec::new();
     for life in asset_life(store, asset, today).await? {
         if let Some(share) = t.damage_share {
@@ -100,7 +100,10 @@ pub async fn evaluate(store: &Store, tenant: &str, asset: &Asset, today: CivilDa
     };
     let hook = store.webhook(tenant).await.map_err(fault)?;
     let mut raised = Vec::new();
-    for c in conditions(store, asset, &thresholds, today).await? {
+    for c in conditions(store, asset, &thresholds, today)
+        .await
+        .map_err(|e| e.to_string())?
+    {
         let open = store.open_alert(&asset.id, &c.hot_spot, c.kind).await.map_err(fault)?;
         match (c.holds, open) {
             (true, None) => {

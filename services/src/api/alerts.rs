@@ -7,11 +7,11 @@ use axum::extract::{Path, Query, State};
 use serde::Deserialize;
 
 use super::json_object::JsonObject;
-use super::life::today;
 use crate::alerts::evaluate_and_notify;
 use crate::alerts::webhook::check_url;
-use crate::server::auth::Authed;
-use crate::server::{ApiError, AppState};
+use crate::domain::today;
+use crate::http::auth::Authed;
+use crate::http::{ApiError, AppState};
 use crate::store::{Alert, AlertThresholds, Webhook};
 
 /// Query of `GET /api/v1/alerts`.
@@ -55,8 +55,8 @@ fn check(t: &AlertThresholds) -> Result<(), ApiError> {
 
 #[utoipa::path(put, path = "/api/v1/assets/{id}/alert-thresholds", params(("id" = String, Path)),
     request_body = AlertThresholds,
-    responses((status = 200, body = AlertThresholds), (status = 404, body = crate::server::ErrorBody),
-        (status = 422, body = crate::server::ErrorBody)))]
+    responses((status = 200, body = AlertThresholds), (status = 404, body = crate::http::ErrorBody),
+        (status = 422, body = crate::http::ErrorBody)))]
 pub async fn put_thresholds(
     State(state): State<AppState>,
     Authed(tenant): Authed,
@@ -75,7 +75,7 @@ pub async fn put_thresholds(
 }
 
 #[utoipa::path(get, path = "/api/v1/assets/{id}/alert-thresholds", params(("id" = String, Path)),
-    responses((status = 200, body = AlertThresholds), (status = 404, body = crate::server::ErrorBody)))]
+    responses((status = 200, body = AlertThresholds), (status = 404, body = crate::http::ErrorBody)))]
 pub async fn get_thresholds(
     State(state): State<AppState>,
     Authed(tenant): Authed,
@@ -91,7 +91,7 @@ pub async fn get_thresholds(
 
 #[utoipa::path(put, path = "/api/v1/webhook", request_body = Webhook,
     responses((status = 200, body = Webhook, description = "the url (the secret is not answered)"),
-        (status = 422, body = crate::server::ErrorBody)))]
+        (status = 422, body = crate::http::ErrorBody)))]
 pub async fn put_webhook(
     State(state): State<AppState>,
     Authed(tenant): Authed,

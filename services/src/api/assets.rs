@@ -7,9 +7,9 @@ use hydrotwin_core::fatigue::CivilDate;
 use hydrotwin_core::fatigue::coverage::RecordingMethod;
 
 use super::json_object::JsonObject;
+use crate::http::auth::Authed;
+use crate::http::{ApiError, AppState};
 use crate::machine_source::resolve_machine;
-use crate::server::auth::Authed;
-use crate::server::{ApiError, AppState};
 use crate::store::{Asset, NewAsset};
 use crate::twin::follow_machine_file;
 
@@ -88,7 +88,7 @@ pub async fn list(State(state): State<AppState>, Authed(tenant): Authed) -> Resu
 }
 
 #[utoipa::path(post, path = "/api/v1/assets", request_body = NewAsset,
-    responses((status = 201, body = Asset), (status = 422, body = crate::server::ErrorBody)))]
+    responses((status = 201, body = Asset), (status = 422, body = crate::http::ErrorBody)))]
 pub async fn create(
     State(state): State<AppState>,
     Authed(tenant): Authed,
@@ -101,7 +101,7 @@ pub async fn create(
 }
 
 #[utoipa::path(get, path = "/api/v1/assets/{id}", params(("id" = String, Path)),
-    responses((status = 200, body = Asset), (status = 404, body = crate::server::ErrorBody)))]
+    responses((status = 200, body = Asset), (status = 404, body = crate::http::ErrorBody)))]
 pub async fn get_one(
     State(state): State<AppState>,
     Authed(tenant): Authed,
@@ -114,7 +114,7 @@ pub async fn get_one(
 }
 
 #[utoipa::path(put, path = "/api/v1/assets/{id}", params(("id" = String, Path)), request_body = NewAsset,
-    responses((status = 200, body = Asset), (status = 404, body = crate::server::ErrorBody)))]
+    responses((status = 200, body = Asset), (status = 404, body = crate::http::ErrorBody)))]
 pub async fn update(
     State(state): State<AppState>,
     Authed(tenant): Authed,
@@ -139,7 +139,7 @@ pub async fn update(
 }
 
 #[utoipa::path(delete, path = "/api/v1/assets/{id}", params(("id" = String, Path)),
-    responses((status = 204), (status = 404, body = crate::server::ErrorBody)))]
+    responses((status = 204), (status = 404, body = crate::http::ErrorBody)))]
 pub async fn delete(
     State(state): State<AppState>,
     Authed(tenant): Authed,

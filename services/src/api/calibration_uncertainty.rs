@@ -12,8 +12,8 @@ use axum::extract::{Path, State};
 use serde::{Deserialize, Serialize};
 
 use super::json_object::JsonObject;
-use crate::server::auth::Authed;
-use crate::server::{ApiError, AppState};
+use crate::http::auth::Authed;
+use crate::http::{ApiError, AppState};
 
 /// Relative standard uncertainty of the stress scale per hot spot.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
@@ -26,7 +26,7 @@ pub struct CalibrationUncertainty {
 #[utoipa::path(put, path = "/api/v1/assets/{id}/calibration-uncertainty", params(("id" = String, Path)),
     request_body = CalibrationUncertainty,
     responses((status = 200, body = CalibrationUncertainty, description = "every hot spot's value now stored"),
-        (status = 404, body = crate::server::ErrorBody), (status = 422, body = crate::server::ErrorBody)))]
+        (status = 404, body = crate::http::ErrorBody), (status = 422, body = crate::http::ErrorBody)))]
 pub async fn put(
     State(state): State<AppState>,
     Authed(tenant): Authed,

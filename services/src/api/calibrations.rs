@@ -12,8 +12,8 @@ use hydrotwin_core::machine::MachineDescription;
 use serde::{Deserialize, Serialize};
 
 use super::json_object::JsonObject;
-use crate::server::auth::Authed;
-use crate::server::{ApiError, AppState};
+use crate::http::auth::Authed;
+use crate::http::{ApiError, AppState};
 use crate::store::{CalibrationJob, CalibrationTrigger, NewCalibration, RunStatus, version_for};
 use crate::twin::{CalibrationReport, asset_versions, version_format};
 
@@ -87,9 +87,9 @@ pub(crate) fn view(job: CalibrationJob) -> CalibrationView {
 #[utoipa::path(post, path = "/api/v1/assets/{id}/calibrations", params(("id" = String, Path)),
     request_body = CalibrationRequest,
     responses((status = 202, body = CalibrationView, description = "queued; poll Location"),
-        (status = 404, body = crate::server::ErrorBody), (status = 409, body = crate::server::ErrorBody,
+        (status = 404, body = crate::http::ErrorBody), (status = 409, body = crate::http::ErrorBody,
         description = "a calibration of the asset is queued or running"),
-        (status = 422, body = crate::server::ErrorBody)))]
+        (status = 422, body = crate::http::ErrorBody)))]
 pub async fn create(
     State(state): State<AppState>,
     Authed(tenant): Authed,
@@ -200,7 +200,7 @@ pub(crate) fn check_parameters(
 
 #[utoipa::path(get, path = "/api/v1/assets/{id}/calibrations", params(("id" = String, Path)),
     responses((status = 200, body = Vec<CalibrationView>, description = "oldest first"),
-        (status = 404, body = crate::server::ErrorBody)))]
+        (status = 404, body = crate::http::ErrorBody)))]
 pub async fn list(
     State(state): State<AppState>,
     Authed(tenant): Authed,
@@ -214,7 +214,7 @@ pub async fn list(
 }
 
 #[utoipa::path(get, path = "/api/v1/calibrations/{id}", params(("id" = String, Path)),
-    responses((status = 200, body = CalibrationView), (status = 404, body = crate::server::ErrorBody)))]
+    responses((status = 200, body = CalibrationView), (status = 404, body = crate::http::ErrorBody)))]
 pub async fn get_one(
     State(state): State<AppState>,
     Authed(tenant): Authed,

@@ -9,12 +9,12 @@ use axum::extract::{Path, Query, State};
 use axum::http::{HeaderMap, StatusCode};
 use serde::{Deserialize, Serialize};
 
-use super::upload::{ParsedUpload, parse_csv, parse_json, split, validate};
+use crate::http::auth::Authed;
+use crate::http::{ApiError, AppState};
 use crate::machine_source::{MachineText, resolve_machine};
-use crate::server::auth::Authed;
-use crate::server::{ApiError, AppState, UploadLimits};
 use crate::store::{Idempotency, NewUpload, StoredChannels, TimelineEntry, UploadSegment, sha256_hex_of};
 use crate::telemetry::check_epoch_span;
+use crate::telemetry::{ParsedUpload, UploadLimits, parse_csv, parse_json, split, validate};
 
 /// Query of an upload.
 #[derive(Clone, Debug, Default, Deserialize, utoipa::IntoParams)]
@@ -74,17 +74,17 @@ fn prepare(
     machine: &MachineText,
     limits: &UploadLimits,
     query: &UploadQuery,
-) -> Result<Prepared, String> {
+) -> Result<Prepared, ApiError> {
     let parsed: ParsedUpload = match format {
         BodyFormat::Csv => parse_csv(body)?,
         BodyFormat::Json => parse_json(body)?,
     };
-    let machine = machine.build()?;
+    let machine = machine.build().map_err(ApiError::invalid)?;
     validate(&parsed.duty, &machine, limits, query.scenario)?;
     let start_s = parsed.start_s.or(query.start_s);
     if let Some(start) = start_s {
         let span = parsed.duty.end_time().unwrap_or(0.0);
-        check_epoch_span(start, span).map_err(|e| format!("start_s: {e}"))?;
+        check_epoch_span(start, span).map_err(|e| ApiError::invalid(format!("start_s: {e}")))?;
     }
     let segments = split(&parsed, &machine, limits, query.scenario)?
         .iter()
@@ -92,10 +92,10 @@ fn prepare(
             Ok(UploadSegment {
                 offset_s: s.offset_s,
                 duration_s: s.duty.end_time().unwrap_or(0.0),
-                channels_json: StoredChannels::json_of(&s.duty).map_err(|e| e.to_string())?,
+                channels_json: StoredChannels::json_of(&s.duty).map_err(|e| ApiError::invalid(e.to_string()))?,
             })
         })
-        .collect::<Result<Vec<_>, String>>()?;
+        .collect::<Result<Vec<_>, ApiError>>()?;
     Ok(Prepared {
         start_s,
         segments,
@@ -107,8 +107,8 @@ fn prepare(
     request_body(content((String = "text/csv"), (Object = "application/json")),
         description = "CSV (text/csv: `time_s` or `t`, then channels `<what>_<unit>`) or JSON columns \
         (application/json: `{\"time_s\": [...], \"channels\": {\"p_lift_a_bar\": [...]}}`)"),
-    responses((status = 202, body = Accepted), (status = 422, body = crate::server::ErrorBody),
-        (status = 404, body = crate::server::ErrorBody), (status = 409, body = crate::server::ErrorBody)))]
+    responses((status = 202, body = Accepted), (status = 422, body = crate::http::ErrorBody),
+        (status = 404, body = crate::http::ErrorBody), (status = 409, body = crate::http::ErrorBody)))]
 pub async fn upload(
     State(state): State<AppState>,
     Authed(tenant): Authed,
@@ -159,8 +159,7 @@ pub async fn upload(
         state
             .cpu
             .run(move || prepare(&body, format, &machine, &limits, &query))
-            .await?
-            .map_err(ApiError::invalid)?
+            .await??
     };
     let prepared_after = received.elapsed();
     let accepted = crate::jobs::accept_upload(

@@ -9,10 +9,10 @@ use axum::http::StatusCode;
 use hydrotwin_core::fatigue::CivilDate;
 
 use super::json_object::JsonObject;
-use super::life::today;
+use crate::domain::today;
 use crate::excerpt::excerpt;
-use crate::server::auth::Authed;
-use crate::server::{ApiError, AppState};
+use crate::http::auth::Authed;
+use crate::http::{ApiError, AppState};
 use crate::store::HourMeterReading;
 
 /// Checks a reading against the asset's readings; errors name the field.
@@ -50,7 +50,7 @@ fn check(reading: &HourMeterReading, stored: &[HourMeterReading]) -> Result<(), 
 #[utoipa::path(post, path = "/api/v1/assets/{id}/hour-meter", params(("id" = String, Path)),
     request_body = HourMeterReading,
     responses((status = 201, body = Vec<HourMeterReading>, description = "all readings of the asset, oldest first"),
-        (status = 404, body = crate::server::ErrorBody), (status = 422, body = crate::server::ErrorBody)))]
+        (status = 404, body = crate::http::ErrorBody), (status = 422, body = crate::http::ErrorBody)))]
 pub async fn add(
     State(state): State<AppState>,
     Authed(tenant): Authed,
@@ -70,7 +70,7 @@ pub async fn add(
 }
 
 #[utoipa::path(get, path = "/api/v1/assets/{id}/hour-meter", params(("id" = String, Path)),
-    responses((status = 200, body = Vec<HourMeterReading>), (status = 404, body = crate::server::ErrorBody)))]
+    responses((status = 200, body = Vec<HourMeterReading>), (status = 404, body = crate::http::ErrorBody)))]
 pub async fn list(
     State(state): State<AppState>,
     Authed(tenant): Authed,

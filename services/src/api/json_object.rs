@@ -11,7 +11,7 @@ use axum::extract::{FromRequest, Request};
 use serde::de::DeserializeOwned;
 use serde_json::Value;
 
-use crate::server::ApiError;
+use crate::http::ApiError;
 
 /// A JSON request body that is an object deserializing to `T`.
 #[derive(Clone, Debug)]

@@ -2,18 +2,19 @@
 //! end-of-life date on the design curve, the mean life, the 95 % band from
 //! the stresses' uncertainty, the estimate for unseen hours and the class S;
 //! per asset the hours seen against the hour meter, the load spectrum and the
-//! design working period used (jobs::asset_life_report, docs/life.md); and
+//! design working period used (domain::asset_life_report, docs/life.md); and
 //! the damage after every duty cycle.
 
 use axum::Json;
 use axum::extract::{Path, State};
-use hydrotwin_core::fatigue::CivilDate;
 use serde::Serialize;
 
-use crate::jobs::{HotSpotLife, LoadSpectrumView, UsageView, WorkingPeriodView, asset_life_report, design_class_of};
-use crate::server::auth::Authed;
-use crate::server::{ApiError, AppState};
-use crate::store::{DamagePoint, now_ms};
+use crate::domain::{
+    HotSpotLife, LoadSpectrumView, UsageView, WorkingPeriodView, asset_life_report, design_class_of, today,
+};
+use crate::http::auth::Authed;
+use crate::http::{ApiError, AppState};
+use crate::store::DamagePoint;
 
 /// Life of an asset.
 #[derive(Clone, Debug, Serialize, utoipa::ToSchema)]
@@ -32,13 +33,8 @@ pub struct LifeView {
     pub history: Vec<DamagePoint>,
 }
 
-/// Today's UTC date.
-pub fn today() -> CivilDate {
-    CivilDate::from_days_since_epoch(now_ms().div_euclid(86_400_000))
-}
-
 #[utoipa::path(get, path = "/api/v1/assets/{id}/life", params(("id" = String, Path)),
-    responses((status = 200, body = LifeView), (status = 404, body = crate::server::ErrorBody)))]
+    responses((status = 200, body = LifeView), (status = 404, body = crate::http::ErrorBody)))]
 pub async fn life(
     State(state): State<AppState>,
     Authed(tenant): Authed,

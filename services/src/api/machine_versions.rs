@@ -8,14 +8,14 @@ use axum::extract::{Path, State};
 use axum::http::header;
 use axum::response::IntoResponse;
 
-use crate::server::auth::Authed;
-use crate::server::{ApiError, AppState};
+use crate::http::auth::Authed;
+use crate::http::{ApiError, AppState};
 use crate::store::MachineVersion;
 use crate::twin::asset_versions;
 
 #[utoipa::path(get, path = "/api/v1/assets/{id}/machine-versions", params(("id" = String, Path)),
     responses((status = 200, body = Vec<MachineVersion>, description = "oldest first"),
-        (status = 404, body = crate::server::ErrorBody)))]
+        (status = 404, body = crate::http::ErrorBody)))]
 pub async fn list(
     State(state): State<AppState>,
     Authed(tenant): Authed,
@@ -32,7 +32,7 @@ pub async fn list(
 #[utoipa::path(get, path = "/api/v1/assets/{id}/machine-versions/{version}",
     params(("id" = String, Path), ("version" = i64, Path)),
     responses((status = 200, content_type = "application/toml", body = String, description = "the machine file"),
-        (status = 404, body = crate::server::ErrorBody)))]
+        (status = 404, body = crate::http::ErrorBody)))]
 pub async fn get_one(
     State(state): State<AppState>,
     Authed(tenant): Authed,

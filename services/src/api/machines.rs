@@ -7,9 +7,9 @@ use axum::http::{HeaderMap, StatusCode};
 use hydrotwin_core::machine::{Format, Machine, builtin};
 use serde::Serialize;
 
+use crate::http::auth::Authed;
+use crate::http::{ApiError, AppState};
 use crate::machine_source::{format_name, resolve_machine};
-use crate::server::auth::Authed;
-use crate::server::{ApiError, AppState};
 
 /// A machine in the list.
 #[derive(Clone, Debug, Serialize, utoipa::ToSchema)]
@@ -87,7 +87,7 @@ pub async fn list(State(state): State<AppState>, Authed(tenant): Authed) -> Resu
 /// machine's `name` is its key.
 #[utoipa::path(post, path = "/api/v1/machines", request_body(content((Object = "application/json"), (String = "application/toml"), (String = "text/plain")),
         description = "machine file (docs/machine-format.md); text/plain is sniffed"),
-    responses((status = 201, body = MachineDetail), (status = 422, body = crate::server::ErrorBody)))]
+    responses((status = 201, body = MachineDetail), (status = 422, body = crate::http::ErrorBody)))]
 pub async fn upload(
     State(state): State<AppState>,
     Authed(tenant): Authed,
@@ -133,7 +133,7 @@ pub async fn upload(
 }
 
 #[utoipa::path(get, path = "/api/v1/machines/{name}", params(("name" = String, Path)),
-    responses((status = 200, body = MachineDetail), (status = 404, body = crate::server::ErrorBody)))]
+    responses((status = 200, body = MachineDetail), (status = 404, body = crate::http::ErrorBody)))]
 pub async fn get_one(
     State(state): State<AppState>,
     Authed(tenant): Authed,

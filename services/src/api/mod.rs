@@ -20,10 +20,6 @@ mod sensors;
 mod series;
 mod tenant_keys;
 #[cfg(test)]
-mod test_app;
-#[cfg(test)]
-pub(crate) mod test_client;
-#[cfg(test)]
 mod tests_alerts;
 #[cfg(test)]
 mod tests_gaps;
@@ -33,16 +29,13 @@ mod tests_hour_meter;
 mod tests_inputs;
 #[cfg(test)]
 mod tests_overlap;
-pub mod upload;
 
 use axum::Router;
 use axum::routing::{get, post, put};
 
-use crate::server::AppState;
+use crate::http::AppState;
 
-pub use life::today;
 pub use openapi::ApiDoc;
-pub use rainflow::{cycles_of, range_histogram};
 pub use series::decimate;
 
 /// The /api/v1 routes.

@@ -69,7 +69,7 @@ use utoipa::OpenApi;
         super::tenant_keys::create,
         super::tenant_keys::revoke,
     ),
-    components(schemas(crate::server::ErrorBody))
+    components(schemas(crate::http::ErrorBody))
 )]
 pub struct ApiDoc;
 

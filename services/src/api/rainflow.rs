@@ -4,13 +4,14 @@
 
 use axum::Json;
 use axum::extract::{Path, Query, State};
-use hydrotwin_core::fatigue::{Bins, Cycle, CycleSink, RainflowCounter, RangeHistogram, RangeMeanMatrix};
+use hydrotwin_core::fatigue::{Bins, CycleSink, RangeMeanMatrix};
 use serde::{Deserialize, Serialize};
 
 use super::runs::tenant_run;
-use crate::jobs::HYSTERESIS_MPA;
-use crate::server::auth::Authed;
-use crate::server::{ApiError, AppState};
+use crate::domain::series_names::hot_spot_stress;
+use crate::domain::{cycles_of, range_histogram, range_top};
+use crate::http::auth::Authed;
+use crate::http::{ApiError, AppState};
 
 #[derive(Clone, Debug, Default, Deserialize, utoipa::IntoParams)]
 #[into_params(parameter_in = Query)]
@@ -35,35 +36,9 @@ pub struct RainflowView {
     pub matrix: Vec<Vec<f64>>,
 }
 
-/// Every cycle of a stress history (MPa), residue included.
-pub fn cycles_of(stress_mpa: &[f64]) -> Result<Vec<Cycle>, String> {
-    let mut counter = RainflowCounter::new(HYSTERESIS_MPA).map_err(|e| e.to_string())?;
-    let mut cycles = Vec::new();
-    counter
-        .feed_transactional(stress_mpa, &mut cycles)
-        .map_err(|e| e.to_string())?;
-    counter.residue_cycles(&mut |c: &Cycle| cycles.push(*c));
-    Ok(cycles)
-}
-
-/// Upper edge of the range bins: just above the largest range (1 MPa without cycles).
-pub fn range_top(cycles: &[Cycle]) -> f64 {
-    let max_range = cycles.iter().map(|c| c.range).fold(0.0, f64::max);
-    if max_range > 0.0 { max_range * (1.0 + 1e-9) } else { 1.0 }
-}
-
-/// The cycles in `n` uniform range bins from 0 to [`range_top`].
-pub fn range_histogram(cycles: &[Cycle], n: usize) -> Result<RangeHistogram, String> {
-    let mut histogram = RangeHistogram::new(Bins::uniform(0.0, range_top(cycles), n).map_err(|e| e.to_string())?);
-    for c in cycles {
-        histogram.cycle(c);
-    }
-    Ok(histogram)
-}
-
 #[utoipa::path(get, path = "/api/v1/runs/{id}/rainflow/{hot_spot}",
     params(("id" = String, Path), ("hot_spot" = String, Path), RainflowQuery),
-    responses((status = 200, body = RainflowView), (status = 404, body = crate::server::ErrorBody)))]
+    responses((status = 200, body = RainflowView), (status = 404, body = crate::http::ErrorBody)))]
 pub async fn rainflow(
     State(state): State<AppState>,
     Authed(tenant): Authed,
@@ -73,7 +48,7 @@ pub async fn rainflow(
     tenant_run(&state, &tenant.id, &id).await?;
     let stress = state
         .store
-        .series(&id, &format!("hs:{hot_spot}"))
+        .series(&id, &hot_spot_stress(&hot_spot))
         .await?
         .ok_or_else(|| ApiError::not_found(format!("hot spot {hot_spot} in run {id}")))?;
     let nr = query.range_bins.unwrap_or(20).clamp(1, 200);

@@ -10,14 +10,14 @@ use hydrotwin_core::machine::MachineDescription;
 
 use super::calibrations::{MAX_DUTY_CYCLES, check_parameters};
 use super::json_object::JsonObject;
-use crate::server::auth::Authed;
-use crate::server::{ApiError, AppState};
+use crate::http::auth::Authed;
+use crate::http::{ApiError, AppState};
 use crate::store::RecalibrationPolicy;
 use crate::twin::{asset_versions, version_format};
 
 #[utoipa::path(get, path = "/api/v1/assets/{id}/recalibration", params(("id" = String, Path)),
     responses((status = 200, body = RecalibrationPolicy),
-        (status = 404, body = crate::server::ErrorBody, description = "no such asset, or no automatic recalibration")))]
+        (status = 404, body = crate::http::ErrorBody, description = "no such asset, or no automatic recalibration")))]
 pub async fn get_policy(
     State(state): State<AppState>,
     Authed(tenant): Authed,
@@ -36,8 +36,8 @@ pub async fn get_policy(
 
 #[utoipa::path(put, path = "/api/v1/assets/{id}/recalibration", params(("id" = String, Path)),
     request_body = RecalibrationPolicy,
-    responses((status = 200, body = RecalibrationPolicy), (status = 404, body = crate::server::ErrorBody),
-        (status = 422, body = crate::server::ErrorBody)))]
+    responses((status = 200, body = RecalibrationPolicy), (status = 404, body = crate::http::ErrorBody),
+        (status = 422, body = crate::http::ErrorBody)))]
 pub async fn put_policy(
     State(state): State<AppState>,
     Authed(tenant): Authed,
@@ -70,7 +70,7 @@ pub async fn put_policy(
 }
 
 #[utoipa::path(delete, path = "/api/v1/assets/{id}/recalibration", params(("id" = String, Path)),
-    responses((status = 204), (status = 404, body = crate::server::ErrorBody)))]
+    responses((status = 204), (status = 404, body = crate::http::ErrorBody)))]
 pub async fn delete_policy(
     State(state): State<AppState>,
     Authed(tenant): Authed,

@@ -8,15 +8,15 @@ use axum::http::header::{CONTENT_DISPOSITION, CONTENT_TYPE};
 use axum::response::{IntoResponse, Response};
 
 use super::runs::tenant_run;
-use crate::server::auth::Authed;
-use crate::server::{ApiError, AppState};
+use crate::http::auth::Authed;
+use crate::http::{ApiError, AppState};
 
 #[utoipa::path(get, path = "/api/v1/runs/{id}/recording.rrd", params(("id" = String, Path)),
     responses(
         (status = 200, description = "The run's Rerun recording (.rrd)", body = [u8],
             content_type = "application/octet-stream"),
         (status = 404, description = "No such run of the tenant (`not_found`), or its recording is not \
-            (yet) available (`not_available`)", body = crate::server::ErrorBody)))]
+            (yet) available (`not_available`)", body = crate::http::ErrorBody)))]
 pub async fn recording(
     State(state): State<AppState>,
     Authed(tenant): Authed,

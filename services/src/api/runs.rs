@@ -4,9 +4,9 @@ use axum::Json;
 use axum::extract::{Path, State};
 use serde::{Deserialize, Serialize};
 
-use crate::jobs::RunSummary;
-use crate::server::auth::Authed;
-use crate::server::{ApiError, AppState};
+use crate::domain::RunSummary;
+use crate::http::auth::Authed;
+use crate::http::{ApiError, AppState};
 use crate::store::{Run, RunStatus};
 
 /// A run as the API shows it.
@@ -70,7 +70,7 @@ pub(super) async fn tenant_run(state: &AppState, tenant: &str, id: &str) -> Resu
 }
 
 #[utoipa::path(get, path = "/api/v1/runs/{id}", params(("id" = String, Path)),
-    responses((status = 200, body = RunView), (status = 404, body = crate::server::ErrorBody)))]
+    responses((status = 200, body = RunView), (status = 404, body = crate::http::ErrorBody)))]
 pub async fn get_one(
     State(state): State<AppState>,
     Authed(tenant): Authed,
@@ -80,7 +80,7 @@ pub async fn get_one(
 }
 
 #[utoipa::path(get, path = "/api/v1/assets/{id}/runs", params(("id" = String, Path)),
-    responses((status = 200, body = Vec<RunView>), (status = 404, body = crate::server::ErrorBody)))]
+    responses((status = 200, body = Vec<RunView>), (status = 404, body = crate::http::ErrorBody)))]
 pub async fn list_of_asset(
     State(state): State<AppState>,
     Authed(tenant): Authed,

@@ -12,9 +12,9 @@ use serde::{Deserialize, Serialize};
 
 use super::runs::tenant_run;
 use super::series::{SeriesQuery, decimate, window};
-use crate::jobs::{RunSummary, SensorSummary};
-use crate::server::auth::Authed;
-use crate::server::{ApiError, AppState};
+use crate::domain::{RunSummary, SensorSummary};
+use crate::http::auth::Authed;
+use crate::http::{ApiError, AppState};
 use crate::store::{RunStatus, SensorSeries};
 
 /// Measured and model extremes of one bucket of samples.
@@ -66,7 +66,7 @@ pub fn decimate_sensor(time_s: &[f64], measured: &[f64], model: &[f64], n: usize
 
 #[utoipa::path(get, path = "/api/v1/runs/{id}/sensors", params(("id" = String, Path)),
     responses((status = 200, description = "Ids of the sensors with stored series", body = Vec<String>),
-        (status = 404, body = crate::server::ErrorBody)))]
+        (status = 404, body = crate::http::ErrorBody)))]
 pub async fn names(
     State(state): State<AppState>,
     Authed(tenant): Authed,
@@ -80,8 +80,8 @@ pub async fn names(
     params(("id" = String, Path), ("sensor" = String, Path), SeriesQuery),
     responses((status = 200, content((SensorSeriesView = "application/json"), (String = "text/csv")),
             description = "Measured and modelled series (`format=csv`: as CSV)"),
-        (status = 404, body = crate::server::ErrorBody),
-        (status = 409, description = "The run is not done yet", body = crate::server::ErrorBody)))]
+        (status = 404, body = crate::http::ErrorBody),
+        (status = 409, description = "The run is not done yet", body = crate::http::ErrorBody)))]
 pub async fn series(
     State(state): State<AppState>,
     Authed(tenant): Authed,

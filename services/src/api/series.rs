@@ -9,8 +9,9 @@ use axum::response::{IntoResponse, Response};
 use serde::{Deserialize, Serialize};
 
 use super::runs::tenant_run;
-use crate::server::auth::Authed;
-use crate::server::{ApiError, AppState};
+use crate::domain::series_names::{TIME_S, hot_spot_of, hot_spot_stress};
+use crate::http::auth::Authed;
+use crate::http::{ApiError, AppState};
 use crate::store::RunStatus;
 
 /// Window, decimation and format.
@@ -79,7 +80,7 @@ pub fn decimate(time_s: &[f64], values: &[f64], n: usize) -> Vec<Bucket> {
 }
 
 #[utoipa::path(get, path = "/api/v1/runs/{id}/series", params(("id" = String, Path)),
-    responses((status = 200, body = Vec<String>), (status = 404, body = crate::server::ErrorBody)))]
+    responses((status = 200, body = Vec<String>), (status = 404, body = crate::http::ErrorBody)))]
 pub async fn names(
     State(state): State<AppState>,
     Authed(tenant): Authed,
@@ -90,7 +91,7 @@ pub async fn names(
     Ok(Json(
         names
             .iter()
-            .filter_map(|n| n.strip_prefix("hs:").map(str::to_string))
+            .filter_map(|n| hot_spot_of(n).map(str::to_string))
             .collect(),
     ))
 }
@@ -99,8 +100,8 @@ pub async fn names(
     params(("id" = String, Path), ("hot_spot" = String, Path), SeriesQuery),
     responses((status = 200, content((SeriesView = "application/json"), (String = "text/csv")),
             description = "The series (`format=csv`: as CSV)"),
-        (status = 404, body = crate::server::ErrorBody),
-        (status = 409, description = "The run is not done yet", body = crate::server::ErrorBody)))]
+        (status = 404, body = crate::http::ErrorBody),
+        (status = 409, description = "The run is not done yet", body = crate::http::ErrorBody)))]
 pub async fn series(
     State(state): State<AppState>,
     Authed(tenant): Authed,
@@ -117,10 +118,10 @@ pub async fn series(
     }
     let stress = state
         .store
-        .series(&id, &format!("hs:{hot_spot}"))
+        .series(&id, &hot_spot_stress(&hot_spot))
         .await?
         .ok_or_else(|| ApiError::not_found(format!("hot spot {hot_spot} in run {id}")))?;
-    let time = state.store.series(&id, "time_s").await?.unwrap_or_default();
+    let time = state.store.series(&id, TIME_S).await?.unwrap_or_default();
     // cutting, decimating and writing a long series takes a while: off the runtime
     state
         .cpu

@@ -9,8 +9,8 @@ use axum::http::StatusCode;
 use serde::{Deserialize, Serialize};
 
 use super::json_object::JsonObject;
-use crate::server::auth::AdminAuthed;
-use crate::server::{ApiError, AppState};
+use crate::http::auth::AdminAuthed;
+use crate::http::{ApiError, AppState};
 use crate::store::{KEY_ID_HEX, KeyInfo, sha256_hex};
 
 /// A key to create.
@@ -33,7 +33,7 @@ pub struct CreatedKey {
 
 #[utoipa::path(get, path = "/api/v1/keys",
     responses((status = 200, body = Vec<KeyInfo>, description = "The tenant's keys, revoked ones included"),
-        (status = 403, description = "Not a tenant admin key", body = crate::server::ErrorBody)))]
+        (status = 403, description = "Not a tenant admin key", body = crate::http::ErrorBody)))]
 pub async fn list(
     State(state): State<AppState>,
     AdminAuthed(auth): AdminAuthed,
@@ -43,7 +43,7 @@ pub async fn list(
 
 #[utoipa::path(post, path = "/api/v1/keys", request_body = NewKey,
     responses((status = 201, body = CreatedKey),
-        (status = 403, description = "Not a tenant admin key", body = crate::server::ErrorBody)))]
+        (status = 403, description = "Not a tenant admin key", body = crate::http::ErrorBody)))]
 pub async fn create(
     State(state): State<AppState>,
     AdminAuthed(auth): AdminAuthed,
@@ -63,8 +63,8 @@ pub async fn create(
 
 #[utoipa::path(delete, path = "/api/v1/keys/{id}", params(("id" = String, Path, description = "The key's public id")),
     responses((status = 204, description = "Revoked: its calls and dashboard sessions stop at once"),
-        (status = 403, description = "Not a tenant admin key", body = crate::server::ErrorBody),
-        (status = 404, description = "No valid key of the tenant with that id", body = crate::server::ErrorBody)))]
+        (status = 403, description = "Not a tenant admin key", body = crate::http::ErrorBody),
+        (status = 404, description = "No valid key of the tenant with that id", body = crate::http::ErrorBody)))]
 pub async fn revoke(
     State(state): State<AppState>,
     AdminAuthed(auth): AdminAuthed,

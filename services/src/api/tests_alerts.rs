@@ -4,10 +4,9 @@
 use axum::http::StatusCode;
 use serde_json::{Value, json};
 
-use super::test_client::call_text as call;
+use crate::testing::{call_text as call, router_on};
 
 use crate::jobs::tests_life::{THREE_CYCLES_MPA, count_synthetic_run, store};
-use crate::server::{UploadLimits, app_state, router};
 use crate::store::NewAsset;
 
 /// Bad thresholds and webhooks are 422s naming the field; thresholds
@@ -41,7 +40,7 @@ async fn thresholds_alerts_webhook_and_metrics() {
         "load_cell",
     )
     .await;
-    let app = router(app_state(store.clone(), 0, None, UploadLimits::default()));
+    let app = router_on(&store);
     let path = format!("/api/v1/assets/{}/alert-thresholds", asset.id);
     for (bad, field) in [
         (json!({"damage_share": -0.5}), "damage_share:"),
@@ -78,7 +77,7 @@ async fn thresholds_alerts_webhook_and_metrics() {
 
     let (status, text) = call(&app, "GET", "/metrics", &key, None).await;
     assert_eq!(status, StatusCode::OK);
-    let life = crate::jobs::asset_life(&store, &asset, crate::api::today())
+    let life = crate::domain::asset_life(&store, &asset, crate::domain::today())
         .await
         .unwrap();
     let line = format!(

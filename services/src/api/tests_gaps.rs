@@ -6,7 +6,7 @@
 
 use axum::http::StatusCode;
 
-use super::test_app::{TestApp, message};
+use crate::testing::{TestApp, message};
 
 /// `time_s,spool_lift_pct` rows at 100 Hz from `from_s` for `n` samples.
 fn rows(from_s: f64, n: usize) -> String {

@@ -5,9 +5,8 @@
 use axum::http::StatusCode;
 use serde_json::{Value, json};
 
-use super::test_client::call;
+use crate::testing::{call, router_on};
 
-use crate::server::{UploadLimits, app_state, router};
 use crate::store::{Store, new_id};
 
 struct TempDir(std::path::PathBuf);
@@ -25,7 +24,7 @@ async fn app() -> (axum::Router, String, TempDir) {
         .await
         .unwrap();
     let (_, key) = store.create_key("acme").await.unwrap();
-    (router(app_state(store, 0, None, UploadLimits::default())), key, dir)
+    (router_on(&store), key, dir)
 }
 
 fn asset(method: Option<&str>) -> Value {

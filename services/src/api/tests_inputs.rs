@@ -6,7 +6,7 @@
 use axum::http::StatusCode;
 use serde_json::json;
 
-use super::test_app::{TestApp, message};
+use crate::testing::{TestApp, message};
 
 const SPOOL: &str = "time_s,spool_lift_pct\n0,0\n0.01,10\n0.02,20\n";
 

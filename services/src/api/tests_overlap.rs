@@ -9,9 +9,9 @@ use axum::http::StatusCode;
 use hydrotwin_core::twin::CancelFlag;
 use serde_json::Value;
 
-use super::test_app::{TestApp, message};
 use crate::jobs::{RunLimits, RunOutcome, execute_run};
 use crate::store::Lease;
+use crate::testing::{TestApp, message};
 
 fn data(name: &str) -> String {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))

@@ -4,8 +4,9 @@ use std::time::Duration;
 
 use clap::Args;
 
-use crate::server::{ServeConfig, UploadLimits, serve};
+use crate::server::{ServeConfig, serve};
 use crate::store::DEFAULT_DATABASE;
+use crate::telemetry::UploadLimits;
 
 #[derive(Debug, Args)]
 pub struct ServeArgs {

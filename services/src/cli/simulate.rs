@@ -14,7 +14,7 @@ use serde_json::json;
 
 use super::machine_arg::load_machine;
 use super::progress::TerminalProgress;
-use crate::jobs::PayloadSummary;
+use crate::domain::PayloadSummary;
 use crate::recording::{RecordingData, RecordingOptions, RecordingProperties, UpAxis, save_rrd};
 use crate::telemetry::{DutyCycleFile, read_table};
 

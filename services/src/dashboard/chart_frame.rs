@@ -3,10 +3,10 @@
 //! state. Charts scale with the page width (`viewBox`), so one drawing reads
 //! on a desktop and on a phone.
 
-use super::calendar::date_of_unix_seconds;
 use super::escape::escape_html;
 use super::number_format::tick_label;
 use super::scale::{Extent, LinearScale, nice_step};
+use crate::calendar::date_of_unix_seconds;
 
 /// SVG user units: width and height of the drawing.
 pub const WIDTH: f64 = 480.0;

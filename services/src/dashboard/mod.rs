@@ -7,7 +7,6 @@
 //! fills them per tenant, and [`router`] serves them.
 
 mod asset_page;
-mod calendar;
 mod chart_frame;
 mod damage_chart;
 mod data_source;
@@ -32,7 +31,6 @@ pub mod view_model;
 mod tests;
 
 pub use asset_page::asset_page;
-pub use calendar::timestamp_of_unix_ms;
 pub use data_source::{DashboardData, DataSourceError};
 pub use escape::escape_html;
 pub use fleet_page::fleet_page;

@@ -28,7 +28,7 @@ use super::report_page::report_page;
 use super::run_page::run_page;
 use super::session::{came_over_tls, clear_cookie, set_cookie, token_from_headers};
 use super::view_model::Tenant;
-use crate::server::auth_failures::{AuthFailures, ClientAddress};
+use crate::http::auth_failures::{AuthFailures, ClientAddress};
 
 /// No scripts, no external resources: styles inline, forms post to this origin.
 const CSP: &str = "default-src 'none'; style-src 'unsafe-inline'; img-src 'self' data:; form-action 'self'; frame-ancestors 'none'; base-uri 'none'";

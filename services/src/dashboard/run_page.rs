@@ -7,7 +7,7 @@ use super::escape::{encode_path_segment, escape_html};
 use super::number_format::{MISSING, fixed, percent};
 use super::page_layout::{cell, page, status_badge};
 use super::view_model::{RunStatus, RunView};
-use crate::jobs::PayloadSummary;
+use crate::domain::PayloadSummary;
 
 /// The HTML of a run page.
 pub fn run_page(view: &RunView) -> String {

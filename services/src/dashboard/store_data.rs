@@ -1,6 +1,6 @@
 //! The dashboard's data from the service's store: keys resolve through the
 //! store's hashed keys, life figures are those of `GET /api/v1/assets/{id}/life`
-//! (`jobs::asset_life`), the last run's stress and sensor series are the
+//! (`domain::asset_life`), the last run's stress and sensor series are the
 //! stored columns, decimated for the charts, and its rainflow histogram is
 //! the one of `GET /api/v1/runs/{id}/rainflow/{hot_spot}`. The damage history
 //! of a hot spot starts at the commissioning date with the prior damage.
@@ -10,15 +10,15 @@ use std::cmp::Ordering;
 use hydrotwin_core::fatigue::CivilDate;
 use hydrotwin_core::units::Unit;
 
-use super::calendar::timestamp_of_unix_ms;
 use super::data_source::{DashboardData, DataSourceError};
 use super::view_model::{
     AssetView, CalibrationEntry, ChannelFit, DamageHistory, DamagePoint, DecimatedSeries, DriveModeRow, DutyView,
     FleetRow, FleetView, HotSpotLife, HotSpotRunRow, LastRunView, LifeFigures, LiftPoint, ParameterEstimate, RangeBin,
     RangeHistogram, RunLink, RunStatus, RunView, SensorComparison, SensorFitHistory, SensorFitRow, Tenant, TwinView,
 };
-use crate::api::{cycles_of, range_histogram, today};
-use crate::jobs::{self, RunSummary};
+use crate::calendar::timestamp_of_unix_ms;
+use crate::domain::series_names::{TIME_S, hot_spot_stress};
+use crate::domain::{self, RunSummary, cycles_of, range_histogram, today};
 use crate::store::{self, Asset, Run, Store};
 
 /// Points per chart series: longer series are cut into this many buckets.
@@ -70,7 +70,7 @@ fn hours_key(h: Option<f64>) -> f64 {
 }
 
 /// The hot spot with the least remaining life; among equal lives the most damaged.
-pub fn worst_hot_spot(lives: &[jobs::HotSpotLife]) -> Option<&jobs::HotSpotLife> {
+pub fn worst_hot_spot(lives: &[domain::HotSpotLife]) -> Option<&domain::HotSpotLife> {
     lives.iter().min_by(|a, b| {
         hours_key(a.remaining_hours)
             .partial_cmp(&hours_key(b.remaining_hours))
@@ -119,8 +119,8 @@ fn quantity_kind(unit: &str) -> String {
 }
 
 impl StoreDashboardData {
-    async fn life(&self, asset: &Asset) -> Result<Vec<jobs::HotSpotLife>, DataSourceError> {
-        jobs::asset_life(&self.store, asset, today()).await.map_err(failed)
+    async fn life(&self, asset: &Asset) -> Result<Vec<domain::HotSpotLife>, DataSourceError> {
+        domain::asset_life(&self.store, asset, today()).await.map_err(failed)
     }
 
     async fn fleet_row(&self, tenant: &Tenant, asset: &Asset) -> Result<FleetRow, DataSourceError> {
@@ -149,7 +149,7 @@ impl StoreDashboardData {
         let summary = summary_of(run).ok_or_else(|| failed(format!("run {} has no summary", run.id)))?;
         let time = self
             .store
-            .series(&run.id, "time_s")
+            .series(&run.id, TIME_S)
             .await
             .map_err(failed)?
             .unwrap_or_default();
@@ -158,7 +158,7 @@ impl StoreDashboardData {
         for h in &summary.hot_spots {
             let Some(pa) = self
                 .store
-                .series(&run.id, &format!("hs:{}", h.id))
+                .series(&run.id, &hot_spot_stress(&h.id))
                 .await
                 .map_err(failed)?
             else {
@@ -266,10 +266,10 @@ impl DashboardData for StoreDashboardData {
         let Some(asset) = self.store.asset(&tenant.id, asset_id).await.map_err(failed)? else {
             return Ok(None);
         };
-        let design = jobs::design_class_of(&self.store, &tenant.id, &asset.fields.machine)
+        let design = domain::design_class_of(&self.store, &tenant.id, &asset.fields.machine)
             .await
             .map_err(failed)?;
-        let report = jobs::asset_life_report(&self.store, &asset, design, today())
+        let report = domain::asset_life_report(&self.store, &asset, design, today())
             .await
             .map_err(failed)?;
         let duty = DutyView {

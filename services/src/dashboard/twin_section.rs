@@ -5,13 +5,13 @@
 
 use hydrotwin_core::units::Unit;
 
-use super::calendar::date_of_unix_seconds;
 use super::chart_frame::{Axis, TickFormat};
 use super::escape::escape_html;
 use super::line_chart::{ChartSeries, LineChart, LineStyle, ReferenceLine, Shape};
 use super::number_format::{MISSING, fixed};
 use super::page_layout::{cell, status_badge};
 use super::view_model::{CalibrationEntry, RunStatus, TwinView};
+use crate::calendar::date_of_unix_seconds;
 
 /// The misfit ratio a fit within the noise reaches; the default threshold
 /// of the automatic recalibration (`crate::twin::DEFAULT_FIT_RATIO`).

@@ -5,7 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::jobs::PayloadSummary;
+use crate::domain::PayloadSummary;
 
 /// The tenant whose dashboard is shown (the owner of the API key).
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]

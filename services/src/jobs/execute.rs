@@ -5,15 +5,17 @@
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use hydrotwin_core::machine::Machine;
+use hydrotwin_core::machine::{Machine, MachineError};
 use hydrotwin_core::twin::{self, CancelFlag, DutyCycle, RunError, RunOptions, RunOutput};
+use tokio::task::JoinError;
 
-use super::fatigue::{Finished, count_and_finish};
+use super::fatigue::{CountError, Finished, count_and_finish};
 use super::job_lease::{Progress, keep_lease, report_progress};
 use super::run_artifacts::{RunArtifacts, RunIdentity};
-use super::summary::RunSummary;
-use crate::store::{Asset, JobTable, Lease, Store, version_for};
-use crate::twin::{asset_versions, recalibrate_if_degraded, version_format};
+use crate::domain::series_names::{TIME_S, hot_spot_stress};
+use crate::domain::{RunSummary, SummaryError, today};
+use crate::store::{Asset, JobTable, Lease, Store, StoreError, version_for};
+use crate::twin::{TwinError, asset_versions, recalibrate_if_degraded, version_format};
 
 /// Limits of one run.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -102,7 +104,7 @@ pub async fn execute_run(
     drop(renewal);
     let outcome = outcome.map_err(|e| match e {
         Failure::WallTime => limits.exceeded(stage.get()),
-        Failure::Other(reason) => reason,
+        other => other.to_string(),
     });
     match outcome {
         Ok(Attempt::Done(counted)) => {
@@ -114,7 +116,7 @@ pub async fn execute_run(
                 version,
                 summary,
             } = *counted;
-            crate::alerts::evaluate_and_notify(store, &tenant, &asset, crate::api::today()).await;
+            crate::alerts::evaluate_and_notify(store, &tenant, &asset, today()).await;
             after_run(store, &tenant, &asset, run_id, duty_start_s, version, &summary).await;
             RunOutcome::Done
         }
@@ -142,23 +144,49 @@ enum Attempt {
     },
 }
 
-/// Why an attempt failed.
+/// Why an attempt failed; its text is the reason the run is marked failed
+/// with (the wall-clock limit's names the stage, [`RunLimits::exceeded`]).
+#[derive(Debug, thiserror::Error)]
 enum Failure {
-    /// The solver reached the run's wall-clock limit.
+    /// The run reached its wall-clock limit.
+    #[error("the run exceeded its wall-clock limit")]
     WallTime,
-    Other(String),
+    #[error(transparent)]
+    Store(#[from] StoreError),
+    /// The run, its duty cycle or its asset was removed meanwhile.
+    #[error("the {0} vanished")]
+    Vanished(&'static str),
+    #[error(transparent)]
+    Versions(#[from] TwinError),
+    #[error("asset {asset} has no machine version")]
+    NoMachineVersion { asset: String },
+    /// The machine version the run is of does not build.
+    #[error("machine {machine} version {version}: {source}")]
+    Machine {
+        machine: String,
+        version: i64,
+        source: Box<MachineError>,
+    },
+    #[error(transparent)]
+    Simulation(Box<RunError>),
+    /// A blocking task of the run (`what`) panicked or was cancelled.
+    #[error("{what} stopped unexpectedly: {source}")]
+    Stopped { what: &'static str, source: JoinError },
+    #[error(transparent)]
+    Summary(#[from] SummaryError),
+    #[error(transparent)]
+    SummaryText(#[from] serde_json::Error),
+    #[error(transparent)]
+    Count(#[from] CountError),
 }
 
-impl From<String> for Failure {
-    fn from(reason: String) -> Self {
-        Failure::Other(reason)
-    }
-}
-
-impl From<&str> for Failure {
-    fn from(reason: &str) -> Self {
-        Failure::Other(reason.to_string())
-    }
+/// How the simulation ended on its blocking thread.
+enum Simulation {
+    Finished(Box<Simulated>),
+    /// Its [`CancelFlag`] was raised at simulation time `t_s`.
+    Cancelled {
+        t_s: f64,
+    },
 }
 
 async fn simulate_and_store(
@@ -169,29 +197,25 @@ async fn simulate_and_store(
     cancel: &CancelFlag,
     stage: &Stage,
 ) -> Result<Attempt, Failure> {
-    let db = |e: crate::store::StoreError| e.to_string();
     let mut stages = StageTimes::start();
-    let run = store.run_by_id(run_id).await.map_err(db)?.ok_or("the run vanished")?;
+    let run = store.run_by_id(run_id).await?.ok_or(Failure::Vanished("run"))?;
     let duty = store
         .duty_cycle(&run.duty_cycle_id)
-        .await
-        .map_err(db)?
-        .ok_or("the duty cycle vanished")?;
+        .await?
+        .ok_or(Failure::Vanished("duty cycle"))?;
     let (tenant, asset) = store
         .asset_by_id(&run.asset_id)
-        .await
-        .map_err(db)?
-        .ok_or("the asset vanished")?;
-    let versions = asset_versions(store, &tenant, &asset)
-        .await
-        .map_err(|e| e.to_string())?;
+        .await?
+        .ok_or(Failure::Vanished("asset"))?;
+    let versions = asset_versions(store, &tenant, &asset).await?;
     let version = version_for(&versions, duty.start_s)
-        .ok_or_else(|| format!("asset {} has no machine version", asset.id))?
+        .ok_or_else(|| Failure::NoMachineVersion {
+            asset: asset.id.clone(),
+        })?
         .clone();
     if !store
         .set_run_machine_version(run_id, &lease.worker, version.version)
-        .await
-        .map_err(db)?
+        .await?
     {
         return Ok(Attempt::LeaseLost);
     }
@@ -215,30 +239,36 @@ async fn simulate_and_store(
         cancel: Some(cancel.clone()),
         ..RunOptions::default()
     };
-    let simulated = tokio::task::spawn_blocking(move || -> Result<Result<Simulated, f64>, Failure> {
-        let mut machine = Machine::from_text(&version.text, version_format(&version))
-            .map_err(|e| format!("machine {} version {}: {e}", version.machine, version.version))?;
+    let simulation = tokio::task::spawn_blocking(move || -> Result<Simulation, Failure> {
+        let mut machine =
+            Machine::from_text(&version.text, version_format(&version)).map_err(|source| Failure::Machine {
+                machine: version.machine.clone(),
+                version: version.version,
+                source: Box::new(source),
+            })?;
         let output = match twin::run(&mut machine, Some(&duty.duty), &options, &mut |p| {
             fraction.set(p.fraction());
         }) {
             Ok(output) => output,
-            Err(RunError::Cancelled { t_s }) => return Ok(Err(t_s)),
+            Err(RunError::Cancelled { t_s }) => return Ok(Simulation::Cancelled { t_s }),
             Err(RunError::WallTimeExceeded { .. }) => return Err(Failure::WallTime),
-            Err(e) => return Err(e.to_string().into()),
+            Err(e) => return Err(Failure::Simulation(Box::new(e))),
         };
-        Ok(Ok(Simulated {
+        Ok(Simulation::Finished(Box::new(Simulated {
             machine,
             duty: duty.duty,
             output: Arc::new(output),
-        }))
+        })))
     })
     .await;
     drop(reporter);
-    let Simulated { machine, duty, output } = match simulated {
-        Ok(Ok(Ok(result))) => result,
-        Ok(Ok(Err(t_s))) => return Ok(Attempt::Cancelled { t_s }),
-        Ok(Err(failure)) => return Err(failure),
-        Err(join) => return Err(format!("the simulation stopped unexpectedly: {join}").into()),
+    let simulation = simulation.map_err(|source| Failure::Stopped {
+        what: "the simulation",
+        source,
+    })??;
+    let Simulated { machine, duty, output } = match simulation {
+        Simulation::Finished(simulated) => *simulated,
+        Simulation::Cancelled { t_s } => return Ok(Attempt::Cancelled { t_s }),
     };
     stages.lap("simulate");
     stage.set("storing its output");
@@ -252,32 +282,33 @@ async fn simulate_and_store(
         })
     };
 
-    let mut series: Vec<(String, &[f64])> = vec![("time_s".to_string(), &output.time_s)];
+    let mut series: Vec<(String, &[f64])> = vec![(TIME_S.to_string(), &output.time_s)];
     for h in &output.hot_spots {
-        series.push((format!("hs:{}", h.name), &h.stress_pa));
+        series.push((hot_spot_stress(&h.name), &h.stress_pa));
     }
     let mut summary = RunSummary::of(&asset.fields.machine, &output)?;
     summary.machine_version = Some(version_number);
-    let text = serde_json::to_string(&summary).map_err(|e| e.to_string())?;
+    let text = serde_json::to_string(&summary)?;
     stages.lap("summary");
-    if !store.put_run_output(run_id, lease, &series, &text).await.map_err(db)? {
+    if !store.put_run_output(run_id, lease, &series, &text).await? {
         return Ok(Attempt::LeaseLost);
     }
     stages.lap("store_output");
     stage.set("building its recording");
-    let (artifacts, built_in) = artifacts
-        .await
-        .map_err(|join| format!("the recording of the run stopped unexpectedly: {join}"))?;
+    let (artifacts, built_in) = artifacts.await.map_err(|source| Failure::Stopped {
+        what: "the recording of the run",
+        source,
+    })?;
     stages.lap("artifacts_wait");
     stages.record("artifacts_build_overlapped", built_in);
     stage.set("storing its recording");
-    artifacts.store(store, run_id).await.map_err(db)?;
+    artifacts.store(store, run_id).await?;
     stages.lap("store_artifacts");
     stage.set("counting its fatigue");
     let finished = count_and_finish(store, &asset, run_id, lease, &mut summary).await;
     stages.lap("count_finish");
     stages.log(run_id);
-    match finished.map_err(Failure::Other)? {
+    match finished? {
         Finished::Done => Ok(Attempt::Done(Box::new(Counted {
             tenant,
             asset,

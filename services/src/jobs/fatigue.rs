@@ -5,24 +5,46 @@
 //! before the latest one counted is handled by recounting the asset's whole
 //! history from the stored series.
 
-use hydrotwin_core::fatigue::band::{damage_slope, payload_stress_uncertainty};
-use hydrotwin_core::fatigue::{
-    DamageModel, FatigueAccumulator, FatigueError, MeanStress, SnCurve, SnSegment, catalogue,
-};
-
-use super::summary::RunSummary;
+use hydrotwin_core::fatigue::{DamageModel, FatigueAccumulator, FatigueError, catalogue};
 use sqlx::AnyConnection;
 
+use crate::domain::series_names::hot_spot_stress;
+use crate::domain::{HYSTERESIS_MPA, RunSummary, duty_cycle_damage_slope, reference_curve, run_stress_uncertainty};
 use crate::store::{
-    Asset, DamagePoint, FatigueRow, Lease, Store, damage_history_in, done_runs_in_time_order_in, fatigue_rows_in,
-    finish_run_in, lock_asset_fatigue_in, reset_fatigue_in, run_summary_in, save_fatigue_in, series_in,
+    Asset, DamagePoint, FatigueRow, Lease, Store, StoreError, damage_history_in, done_runs_in_time_order_in,
+    fatigue_rows_in, finish_run_in, lock_asset_fatigue_in, reset_fatigue_in, run_summary_in, save_fatigue_in,
+    series_in,
 };
 
-/// Rainflow hysteresis gate, MPa (0: every reversal counts).
-pub const HYSTERESIS_MPA: f64 = 0.0;
-
-fn fault(e: impl std::fmt::Display) -> String {
-    e.to_string()
+/// Why a run could not be counted into its asset's fatigue.
+#[derive(Debug, thiserror::Error)]
+pub enum CountError {
+    #[error(transparent)]
+    Store(#[from] StoreError),
+    /// A transaction could not be begun or ended.
+    #[error(transparent)]
+    Database(#[from] sqlx::Error),
+    /// A curve of the catalogue, or its reference line, cannot be made.
+    #[error(transparent)]
+    Curve(#[from] FatigueError),
+    /// Counting one hot spot's stress failed.
+    #[error("hot spot {hot_spot}: {source}")]
+    HotSpot { hot_spot: String, source: FatigueError },
+    /// The run's summary cannot be read or written.
+    #[error(transparent)]
+    Summary(#[from] serde_json::Error),
+    #[error("run {run} is not a run of asset {asset}")]
+    NotOfAsset { run: String, asset: String },
+    #[error("run {run} has no summary")]
+    NoSummary { run: String },
+    #[error("run {run} has no series of hot spot {hot_spot}")]
+    NoSeries { run: String, hot_spot: String },
+    /// The blocking task that counted a hot spot panicked or was cancelled.
+    #[error("counting hot spot {hot_spot} stopped unexpectedly: {source}")]
+    Stopped {
+        hot_spot: String,
+        source: tokio::task::JoinError,
+    },
 }
 
 /// Whether a run was finished by this worker.
@@ -47,14 +69,12 @@ pub async fn count_and_finish(
     run: &str,
     lease: &Lease,
     summary: &mut RunSummary,
-) -> Result<Finished, String> {
-    let mut tx = store.pool().begin().await.map_err(fault)?;
-    lock_asset_fatigue_in(&mut tx, &asset.id, &lease.worker, run)
-        .await
-        .map_err(fault)?;
+) -> Result<Finished, CountError> {
+    let mut tx = store.pool().begin().await?;
+    lock_asset_fatigue_in(&mut tx, &asset.id, &lease.worker, run).await?;
     count_run_into_asset(&mut tx, &asset.id, run).await?;
-    let rows = fatigue_rows_in(&mut tx, &asset.id).await.map_err(fault)?;
-    let history = damage_history_in(&mut tx, &asset.id).await.map_err(fault)?;
+    let rows = fatigue_rows_in(&mut tx, &asset.id).await?;
+    let history = damage_history_in(&mut tx, &asset.id).await?;
     for h in &mut summary.hot_spots {
         h.asset_damage = history
             .iter()
@@ -62,12 +82,12 @@ pub async fn count_and_finish(
             .map(|p| p.damage + asset.fields.prior_damage)
             .or_else(|| rows.iter().find(|r| r.hot_spot == h.id).map(|r| r.damage));
     }
-    let text = serde_json::to_string(&summary).map_err(fault)?;
-    if !finish_run_in(&mut tx, run, &lease.worker, &text).await.map_err(fault)? {
-        tx.rollback().await.map_err(fault)?;
+    let text = serde_json::to_string(&summary)?;
+    if !finish_run_in(&mut tx, run, &lease.worker, &text).await? {
+        tx.rollback().await?;
         return Ok(Finished::LeaseLost);
     }
-    tx.commit().await.map_err(fault)?;
+    tx.commit().await?;
     Ok(Finished::Done)
 }
 
@@ -75,14 +95,15 @@ pub async fn count_and_finish(
 /// transaction: in time order after everything counted so far, or, when it
 /// starts before the latest duty cycle counted, by recounting the asset's
 /// finished runs and this one from the start.
-pub async fn count_run_into_asset(conn: &mut AnyConnection, asset: &str, run: &str) -> Result<(), String> {
-    let runs = done_runs_in_time_order_in(conn, asset, Some(run))
-        .await
-        .map_err(fault)?;
+pub async fn count_run_into_asset(conn: &mut AnyConnection, asset: &str, run: &str) -> Result<(), CountError> {
+    let runs = done_runs_in_time_order_in(conn, asset, Some(run)).await?;
     let Some(&(_, start_s, duration_s)) = runs.iter().find(|(id, _, _)| id == run) else {
-        return Err(format!("run {run} is not a run of asset {asset}"));
+        return Err(CountError::NotOfAsset {
+            run: run.to_string(),
+            asset: asset.to_string(),
+        });
     };
-    let rows = fatigue_rows_in(conn, asset).await.map_err(fault)?;
+    let rows = fatigue_rows_in(conn, asset).await?;
     if rows.iter().all(|r| r.last_start_s < start_s) {
         return count_one(conn, asset, run, start_s, duration_s, rows).await;
     }
@@ -93,80 +114,20 @@ pub async fn count_run_into_asset(conn: &mut AnyConnection, asset: &str, run: &s
 /// Recounts an asset's fatigue from the start of its history over its
 /// finished runs in duty-cycle time order, inside `conn`'s transaction
 /// (after duty cycles were removed from its timeline).
-pub async fn recount_asset_in(conn: &mut AnyConnection, asset: &str) -> Result<(), String> {
-    let runs = done_runs_in_time_order_in(conn, asset, None).await.map_err(fault)?;
+pub async fn recount_asset_in(conn: &mut AnyConnection, asset: &str) -> Result<(), CountError> {
+    let runs = done_runs_in_time_order_in(conn, asset, None).await?;
     recount_runs_in(conn, asset, &runs).await
 }
 
 /// Forgets the asset's fatigue and counts `runs` (`(id, start s,
 /// duration s)`, in time order) into it from the start.
-async fn recount_runs_in(conn: &mut AnyConnection, asset: &str, runs: &[(String, f64, f64)]) -> Result<(), String> {
-    reset_fatigue_in(conn, asset).await.map_err(fault)?;
+async fn recount_runs_in(conn: &mut AnyConnection, asset: &str, runs: &[(String, f64, f64)]) -> Result<(), CountError> {
+    reset_fatigue_in(conn, asset).await?;
     for (id, start, duration) in runs {
-        let rows = fatigue_rows_in(conn, asset).await.map_err(fault)?;
+        let rows = fatigue_rows_in(conn, asset).await?;
         count_one(conn, asset, id, *start, *duration, rows).await?;
     }
     Ok(())
-}
-
-/// Relative step of the stress scale at which the damage slope of a duty
-/// cycle is taken (central difference, `core::fatigue::band::damage_slope`).
-pub const DAMAGE_SLOPE_STEP: f64 = 0.02;
-
-/// The one-slope reference line N = dS^-m (log10 a = 0) of `curve`'s first
-/// slope m: its Miner damage is sum n dS^m, the sum behind EN 13001-3-1's s_m.
-pub fn reference_curve(curve: &SnCurve) -> Result<SnCurve, String> {
-    let m = curve.first_slope();
-    SnCurve::from_segments(
-        &format!("reference:m={m}"),
-        vec![SnSegment {
-            slope: m,
-            log10_a: 0.0,
-            end_cycles: f64::INFINITY,
-        }],
-        None,
-    )
-    .map_err(fault)
-}
-
-/// Damage of `mpa` counted alone on `curve` with every range scaled by `scale`.
-fn damage_at_scale(curve: &SnCurve, mpa: &[f64], scale: f64) -> Result<f64, FatigueError> {
-    let model = DamageModel::new(curve.clone(), scale, 1.0, None, MeanStress::None)?;
-    let mut acc = FatigueAccumulator::new(model, HYSTERESIS_MPA)?;
-    acc.feed(mpa)?;
-    Ok(acc.report()?.damage())
-}
-
-/// The damage slope d ln D / d ln S of a duty cycle's stress `mpa` on
-/// `curve` (counted alone); a history whose damaging cycles all sit just
-/// above a cut-off takes the curve's steepest slope.
-pub fn duty_cycle_damage_slope(curve: &SnCurve, mpa: &[f64]) -> Result<Option<f64>, FatigueError> {
-    let h = DAMAGE_SLOPE_STEP;
-    let slope = damage_slope(
-        damage_at_scale(curve, mpa, 1.0 / (1.0 + h))?,
-        damage_at_scale(curve, mpa, 1.0 + h)?,
-        h,
-    )?;
-    let steepest = curve.segments.iter().map(|s| s.slope).fold(0.0, f64::max);
-    Ok(slope.map(|m| if m.is_finite() { m } else { steepest }))
-}
-
-/// Relative standard uncertainty of a run's stress scale from its payloads:
-/// the largest over its estimated payloads of
-/// `core::fatigue::band::payload_stress_uncertainty`; 0 for payloads from a
-/// load cell or the machine file (no estimation error), `None` without a slope.
-pub fn run_stress_uncertainty(summary: &RunSummary, slope: Option<f64>) -> Result<Option<f64>, FatigueError> {
-    let Some(slope) = slope else { return Ok(None) };
-    let mut u: f64 = 0.0;
-    for p in summary.payloads.iter().filter(|p| p.source == "estimated") {
-        let lifts: Vec<(f64, f64)> = p
-            .lifts
-            .iter()
-            .map(|l| (l.mass_kg, l.standard_error_kg.unwrap_or(0.0)))
-            .collect();
-        u = u.max(payload_stress_uncertainty(&lifts, slope)?);
-    }
-    Ok(Some(u))
 }
 
 /// Feeds one run's hot-spot series into the saved states; the counting
@@ -178,17 +139,18 @@ async fn count_one(
     start_s: f64,
     duration_s: f64,
     rows: Vec<FatigueRow>,
-) -> Result<(), String> {
+) -> Result<(), CountError> {
     let summary = run_summary_in(conn, run)
-        .await
-        .map_err(fault)?
-        .ok_or_else(|| format!("run {run} has no summary"))?;
-    let summary: RunSummary = serde_json::from_str(&summary).map_err(fault)?;
+        .await?
+        .ok_or_else(|| CountError::NoSummary { run: run.to_string() })?;
+    let summary: RunSummary = serde_json::from_str(&summary)?;
     for h in &summary.hot_spots {
-        let stress = series_in(conn, run, &format!("hs:{}", h.id))
-            .await
-            .map_err(fault)?
-            .ok_or_else(|| format!("run {run} has no series of hot spot {}", h.id))?;
+        let stress = series_in(conn, run, &hot_spot_stress(&h.id))
+            .await?
+            .ok_or_else(|| CountError::NoSeries {
+                run: run.to_string(),
+                hot_spot: h.id.clone(),
+            })?;
         let saved = rows.iter().find(|r| r.hot_spot == h.id).cloned();
         let (hot_spot, curve, run_id) = (h.id.clone(), h.curve.clone(), run.to_string());
         let summary = summary.clone();
@@ -205,8 +167,11 @@ async fn count_one(
             )
         })
         .await
-        .map_err(|join| format!("counting hot spot {} stopped unexpectedly: {join}", h.id))??;
-        save_fatigue_in(conn, asset, &row, &point).await.map_err(fault)?;
+        .map_err(|source| CountError::Stopped {
+            hot_spot: h.id.clone(),
+            source,
+        })??;
+        save_fatigue_in(conn, asset, &row, &point).await?;
     }
     Ok(())
 }
@@ -222,9 +187,12 @@ fn count_hot_spot(
     stress: &[f64],
     saved: Option<&FatigueRow>,
     summary: &RunSummary,
-) -> Result<(FatigueRow, DamagePoint), String> {
-    let hot = |e: FatigueError| format!("hot spot {hot_spot}: {e}");
-    let curve = catalogue::curve(curve_name).map_err(fault)?;
+) -> Result<(FatigueRow, DamagePoint), CountError> {
+    let hot = |source: FatigueError| CountError::HotSpot {
+        hot_spot: hot_spot.to_string(),
+        source,
+    };
+    let curve = catalogue::curve(curve_name)?;
     let reference = reference_curve(&curve)?;
     let model = DamageModel::plain(curve.clone());
     let mut acc = match saved {

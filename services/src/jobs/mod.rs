@@ -7,9 +7,7 @@ mod accept;
 mod execute;
 mod fatigue;
 mod job_lease;
-mod life;
 mod run_artifacts;
-mod summary;
 #[cfg(test)]
 mod tests_count_lock;
 #[cfg(test)]
@@ -20,15 +18,7 @@ mod worker;
 
 pub use accept::accept_upload;
 pub use execute::{RunLimits, RunOutcome, execute_run};
-pub use fatigue::{
-    DAMAGE_SLOPE_STEP, Finished, HYSTERESIS_MPA, count_and_finish, count_run_into_asset, duty_cycle_damage_slope,
-    recount_asset_in, reference_curve, run_stress_uncertainty,
-};
+pub use fatigue::{CountError, Finished, count_and_finish, count_run_into_asset, recount_asset_in};
 pub use job_lease::{Progress, keep_lease, report_progress};
-pub use life::{
-    AssetLife, HotSpotLife, LIFE_WINDOW_HOURS, LifeBand, LoadSpectrumView, MeanLife, StressHistoryView, UsageView,
-    WorkingPeriodView, asset_life, asset_life_report, design_class_of,
-};
-pub use run_artifacts::{RunArtifacts, RunIdentity, recording_bytes, sensor_series};
-pub use summary::{HotSpotSummary, LiftSummary, PayloadSummary, RunSummary, SensorSummary};
+pub use run_artifacts::{RunArtifacts, RunIdentity, RunRecordingError, recording_bytes, sensor_series};
 pub use worker::{DEFAULT_LEASE, Jobs, Metrics, RUN_BUCKETS_S};

@@ -5,15 +5,23 @@
 use hydrotwin_core::machine::Machine;
 use hydrotwin_core::twin::{DutyCycle, RunOutput, interpolate};
 
-use crate::recording::{RecordingData, RecordingOptions, RecordingProperties, UpAxis, to_bytes};
+use crate::recording::{RecordingData, RecordingError, RecordingOptions, RecordingProperties, UpAxis, to_bytes};
 use crate::store::{SensorSeries, Store, StoreError, put_recording_in, put_sensor_series_in};
 
 /// Sensor series and recording of one run.
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub struct RunArtifacts {
     pub sensors: Vec<SensorSeries>,
     /// The `.rrd` bytes, or why they could not be written.
-    pub recording: Result<Vec<u8>, String>,
+    pub recording: Result<Vec<u8>, RunRecordingError>,
+}
+
+/// The recording of a run could not be written.
+#[derive(Debug, thiserror::Error)]
+#[error("recording of run {run}: {source}")]
+pub struct RunRecordingError {
+    pub run: String,
+    pub source: RecordingError,
 }
 
 /// For every sensor whose channel the duty cycle has: the measured samples
@@ -79,7 +87,7 @@ impl RunIdentity {
 
     /// The duty cycle's start as an RFC 3339 UTC timestamp.
     fn duty_cycle_start(&self) -> String {
-        crate::dashboard::timestamp_of_unix_ms((self.duty_cycle_start_epoch_s * 1e3).round() as i64)
+        crate::calendar::timestamp_of_unix_ms((self.duty_cycle_start_epoch_s * 1e3).round() as i64)
     }
 
     /// Start time and properties of the recording: machine, asset, serial,
@@ -100,7 +108,7 @@ impl RunIdentity {
 /// The run's recording: the machine's structure and series on the `time`
 /// timeline, recording id = run id, named after the machine, asset, duty
 /// cycle and run, with those as its properties; up against the machine's gravity.
-pub fn recording_bytes(run: &RunIdentity, machine: &Machine, output: &RunOutput) -> Result<Vec<u8>, String> {
+pub fn recording_bytes(run: &RunIdentity, machine: &Machine, output: &RunOutput) -> Result<Vec<u8>, RunRecordingError> {
     let options = RecordingOptions {
         recording_id: Some(run.run_id.clone()),
         up_axis: machine
@@ -112,7 +120,10 @@ pub fn recording_bytes(run: &RunIdentity, machine: &Machine, output: &RunOutput)
     };
     let mut data = RecordingData::from_run(&run.recording_name(), output).with_layout_of(&machine.description);
     data.properties = run.recording_properties();
-    to_bytes(&data, &options).map_err(|e| format!("recording of run {}: {e}", run.run_id))
+    to_bytes(&data, &options).map_err(|source| RunRecordingError {
+        run: run.run_id.clone(),
+        source,
+    })
 }
 
 impl RunArtifacts {

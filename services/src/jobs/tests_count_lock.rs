@@ -64,7 +64,11 @@ async fn counting_under_the_write_lock_needs_no_second_connection() {
         .collect();
     tokio::time::sleep(Duration::from_millis(500)).await;
     // a read through the pool now waits (the fault: counting used to read so)
-    let through_pool = tokio::time::timeout(Duration::from_secs(2), store.series(&run, "hs:lug")).await;
+    let through_pool = tokio::time::timeout(
+        Duration::from_secs(2),
+        store.series(&run, &crate::domain::series_names::hot_spot_stress("lug")),
+    )
+    .await;
     assert!(
         through_pool.is_err(),
         "the pool had a connection free: {through_pool:?}"

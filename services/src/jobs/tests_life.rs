@@ -8,10 +8,13 @@ use std::time::Duration;
 
 use hydrotwin_core::fatigue::design_working_period::DesignClass;
 
-use super::{AssetLife, HotSpotSummary, LiftSummary, PayloadSummary, RunSummary, asset_life_report, count_and_finish};
-use crate::api::today;
-use crate::api::upload::parse_csv;
+use super::count_and_finish;
+use crate::domain::series_names::hot_spot_stress;
+use crate::domain::{
+    AssetLife, HotSpotSummary, LiftSummary, PayloadSummary, RunSummary, asset_life_report, design_class_of, today,
+};
 use crate::store::{HourMeterReading, Lease, NewAsset, NewDutyCycle, Store, new_id};
+use crate::telemetry::parse_csv;
 
 pub(crate) struct TempDir(std::path::PathBuf);
 
@@ -113,7 +116,7 @@ pub(crate) async fn store_synthetic_run(
     let text = serde_json::to_string(&summary).unwrap();
     assert!(
         store
-            .put_run_output(&run, &lease, &[("hs:lug".to_string(), stress_pa.as_slice())], &text)
+            .put_run_output(&run, &lease, &[(hot_spot_stress("lug"), stress_pa.as_slice())], &text)
             .await
             .unwrap()
     );
@@ -274,7 +277,7 @@ async fn design_class_is_read_from_the_machine_file() {
         .put_machine(&tenant.id, "cmm-lift-a4", "toml", &text)
         .await
         .unwrap();
-    let design = super::design_class_of(&store, &tenant.id, "cmm-lift-a4")
+    let design = design_class_of(&store, &tenant.id, "cmm-lift-a4")
         .await
         .unwrap()
         .unwrap();
@@ -282,14 +285,9 @@ async fn design_class_is_read_from_the_machine_file() {
         (design.group(), design.design_duty().unwrap()),
         ("A4".to_string(), 62_500.0)
     );
+    assert_eq!(design_class_of(&store, &tenant.id, "cmm-lift").await.unwrap(), None);
     assert_eq!(
-        super::design_class_of(&store, &tenant.id, "cmm-lift").await.unwrap(),
-        None
-    );
-    assert_eq!(
-        super::design_class_of(&store, &tenant.id, "no-such-machine")
-            .await
-            .unwrap(),
+        design_class_of(&store, &tenant.id, "no-such-machine").await.unwrap(),
         None
     );
 }

@@ -8,8 +8,8 @@ use std::time::{Duration, Instant};
 use hydrotwin_core::twin::CancelFlag;
 
 use super::{RunLimits, RunOutcome, execute_run};
-use crate::api::upload::parse_csv;
 use crate::store::{Lease, NewAsset, NewDutyCycle, Store, new_id};
+use crate::telemetry::parse_csv;
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn the_wall_time_limit_bounds_the_stores_part_of_a_run() {

@@ -8,10 +8,10 @@
 
 use hydrotwin_core::machine::builtin;
 
-use crate::api::upload::{ParsedUpload, parse_csv, validate};
+use crate::http::AppState;
 use crate::machine_source::resolve_machine;
-use crate::server::{AppState, UploadLimits};
 use crate::store::{NewAsset, NewDutyCycle, StoreError};
+use crate::telemetry::{ParsedUpload, UploadLimits, parse_csv, validate};
 
 /// Name of the demo tenant.
 pub const DEMO_TENANT: &str = "demo";
@@ -63,8 +63,7 @@ pub async fn seed_demo(state: &AppState) -> Result<String, StoreError> {
         let duty = parsed.duty.clone();
         let fits = tokio::task::spawn_blocking(move || {
             text.build()
-                .and_then(|m| validate(&duty, &m, &UploadLimits::default(), false))
-                .is_ok()
+                .is_ok_and(|m| validate(&duty, &m, &UploadLimits::default(), false).is_ok())
         })
         .await
         .unwrap_or(false);

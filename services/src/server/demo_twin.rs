@@ -5,8 +5,8 @@
 //! offset by itself, and the runs are simulated again with the calibrated
 //! version: the dashboard's twin section shows it happen.
 
-use crate::api::upload::parse_csv;
 use crate::store::{NewAsset, RecalibrationPolicy, StoreError, Tenant};
+use crate::telemetry::parse_csv;
 use crate::twin::{DEFAULT_FIT_RATIO, follow_machine_file};
 
 const AERATED: [&str; 2] = [

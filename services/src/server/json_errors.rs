@@ -7,7 +7,7 @@ use axum::body::to_bytes;
 use axum::http::header::CONTENT_TYPE;
 use axum::response::{IntoResponse, Response};
 
-use super::error::{ApiError, code_of};
+use crate::http::error::{ApiError, code_of};
 
 /// Largest rejection text kept as the message.
 const MAX_MESSAGE: usize = 4096;

@@ -11,8 +11,7 @@ use axum::http::header::CONTENT_TYPE;
 use axum::middleware::Next;
 use axum::response::{IntoResponse, Response};
 
-use super::error::ApiError;
-use super::state::AppState;
+use crate::http::{ApiError, AppState};
 use crate::jobs::Metrics;
 use crate::jobs::RUN_BUCKETS_S;
 
@@ -120,9 +119,9 @@ pub fn render_remaining_life(lives: &[(String, String, Option<f64>)]) -> String 
 pub async fn metrics(State(state): State<AppState>) -> Result<Response, ApiError> {
     let (queued, running) = state.store.queue_depth().await?;
     let mut lives = Vec::new();
-    let today = crate::api::today();
+    let today = crate::domain::today();
     for asset in state.store.all_assets().await? {
-        for life in crate::jobs::asset_life(&state.store, &asset, today)
+        for life in crate::domain::asset_life(&state.store, &asset, today)
             .await
             .map_err(ApiError::internal)?
         {

@@ -3,15 +3,10 @@
 //! a request body limit, and a graceful shutdown on SIGTERM or ctrl-c that
 //! finishes the requests in flight and leaves unfinished runs to resume.
 
-pub mod auth;
-pub mod auth_failures;
-mod cpu_gate;
 pub mod demo;
 mod demo_twin;
-pub mod error;
 mod json_errors;
 pub mod metrics;
-pub mod state;
 
 use std::net::SocketAddr;
 use std::sync::Arc;
@@ -22,13 +17,12 @@ use axum::extract::DefaultBodyLimit;
 use axum::routing::get;
 use tokio::sync::watch;
 
-pub use cpu_gate::CpuGate;
-pub use error::{ApiError, ErrorBody};
-pub use state::{AppState, AuthPolicy, UploadLimits};
-
 use crate::dashboard::StoreDashboardData;
+use crate::http::auth_failures::AuthFailures;
+use crate::http::{ApiError, AppState, AuthPolicy, CpuGate};
 use crate::jobs::{Jobs, Metrics, RunLimits};
 use crate::store::Store;
+use crate::telemetry::UploadLimits;
 
 /// Settings of `hydrotwin serve`.
 #[derive(Clone, Debug)]
@@ -173,7 +167,7 @@ pub async fn serve(config: ServeConfig, ready: impl FnOnce(SocketAddr, Option<&s
     state.auth = AuthPolicy {
         failures: config
             .max_auth_failures_per_minute
-            .map(|n| Arc::new(auth_failures::AuthFailures::per_minute(n))),
+            .map(|n| Arc::new(AuthFailures::per_minute(n))),
         public_https: config
             .public_url
             .as_deref()

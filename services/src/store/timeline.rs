@@ -56,7 +56,7 @@ impl TimelineEntry {
 
     /// `from A to B (epoch s a to b)`.
     fn span(start_s: f64, end_s: f64) -> String {
-        let at = |t: f64| crate::dashboard::timestamp_of_unix_ms((t * 1e3).floor() as i64);
+        let at = |t: f64| crate::calendar::timestamp_of_unix_ms((t * 1e3).floor() as i64);
         format!(
             "from {} to {} (epoch {start_s:.3} to {end_s:.3} s)",
             at(start_s),

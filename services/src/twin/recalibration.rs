@@ -7,7 +7,7 @@
 use hydrotwin_core::twin::calibration::MIN_SIGMA_SHARE;
 
 use super::TwinError;
-use crate::jobs::RunSummary;
+use crate::domain::RunSummary;
 use crate::store::{Asset, CalibrationTrigger, NewCalibration, Store, StoreError};
 
 /// Default threshold of the misfit ratio: an RMS error of twice the noise

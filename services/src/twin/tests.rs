@@ -26,10 +26,9 @@ use hydrotwin_core::twin::{self, DutyCycle, FieldData, FieldRecipe, RunOptions, 
 use serde_json::{Value, json};
 use tokio::sync::watch;
 
-use crate::api::test_client::{call, request};
 use crate::jobs::tests_life::store;
-use crate::server::{UploadLimits, app_state, router};
 use crate::store::{RunStatus, Store};
+use crate::testing::{call, request, router, router_on, state_on};
 
 const BULK_MODULUS: &str = "fluid.bulk_modulus_mpa";
 const OFFSET: &str = "sensors.p-lift-a.offset";
@@ -123,7 +122,11 @@ async fn stored_series(store: &Store, run: &Value) -> (Vec<f64>, Vec<(String, St
     let mut out = Vec::new();
     for h in run["summary"]["hot_spots"].as_array().unwrap() {
         let hs = h["id"].as_str().unwrap();
-        let stress = store.series(id, &format!("hs:{hs}")).await.unwrap().unwrap();
+        let stress = store
+            .series(id, &crate::domain::series_names::hot_spot_stress(hs))
+            .await
+            .unwrap()
+            .unwrap();
         out.push((hs.to_string(), h["curve"].as_str().unwrap().to_string(), stress));
     }
     (time_s, out)
@@ -143,7 +146,7 @@ fn estimate(calibration: &Value, path: &str) -> (f64, f64) {
 async fn the_twin_recalibrates_itself_and_follows_an_aerated_machine() {
     let (store, _dir) = store().await;
     let (_, key) = store.create_key("acme").await.unwrap();
-    let state = app_state(store.clone(), 2, None, UploadLimits::default());
+    let state = state_on(&store, 2);
     let (stop, stopped) = watch::channel(false);
     let pool = state.jobs.start(stopped).await.unwrap();
     let app = router(state);
@@ -456,7 +459,7 @@ async fn the_twin_recalibrates_itself_and_follows_an_aerated_machine() {
 async fn an_asset_moves_to_a_new_machine_file_only_when_asked() {
     let (store, _dir) = store().await;
     let (_, key) = store.create_key("acme").await.unwrap();
-    let app = router(app_state(store.clone(), 0, None, UploadLimits::default()));
+    let app = router_on(&store);
     let text = builtin::find("cmm-lift")
         .unwrap()
         .text

@@ -2,7 +2,7 @@
 //! in every user-supplied text field to prove escaping.
 
 use crate::dashboard::view_model::*;
-use crate::jobs::{LiftSummary, PayloadSummary};
+use crate::domain::{LiftSummary, PayloadSummary};
 
 /// Text that would break the page if it were not escaped.
 pub const HOSTILE: &str = r#"<img src=x onerror="alert(1)">&'"#;

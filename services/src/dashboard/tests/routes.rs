@@ -13,7 +13,7 @@ use tower::ServiceExt;
 use super::fixture;
 use crate::dashboard::view_model::Tenant;
 use crate::dashboard::{COOKIE_NAME, DashboardOptions, MemoryDashboardData, MemoryTenant, router, router_with};
-use crate::server::auth_failures::AuthFailures;
+use crate::http::auth_failures::AuthFailures;
 
 const KEY: &str = "ht_tenant_one";
 const OTHER_KEY: &str = "ht_tenant_two";

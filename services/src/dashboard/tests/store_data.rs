@@ -1,6 +1,6 @@
 //! The dashboard over the store: a recorded cmm-lift duty cycle
 //! (tests/data/cmm-lift-duty-1.csv) run by the job code; the view models
-//! carry the numbers the API serves (life from `jobs::asset_life`, rainflow
+//! carry the numbers the API serves (life from `domain::asset_life`, rainflow
 //! from the API's counter, sensor series that reproduce the run's fit) and
 //! another tenant sees none of it.
 
@@ -8,13 +8,14 @@ use std::time::Duration;
 
 use hydrotwin_core::twin::CancelFlag;
 
-use crate::api::upload::parse_csv;
-use crate::api::{cycles_of, today};
 use crate::dashboard::view_model::RunStatus;
 use crate::dashboard::{DashboardData, StoreDashboardData, worst_hot_spot};
-use crate::jobs::{RunLimits, RunOutcome, RunSummary, asset_life, execute_run};
+use crate::domain::series_names::hot_spot_stress;
+use crate::domain::{RunSummary, asset_life, cycles_of, today};
+use crate::jobs::{RunLimits, RunOutcome, execute_run};
 use crate::recording::{entity_paths, read_summary};
 use crate::store::{Lease, NewAsset, NewDutyCycle, Store, new_id};
+use crate::telemetry::parse_csv;
 
 const DUTY: &str = include_str!("../../../../tests/data/cmm-lift-duty-1.csv");
 
@@ -134,7 +135,7 @@ async fn store_data_shows_the_stored_cmm_lift_run_to_its_tenant_only() {
     let histogram = last_run.rainflow.unwrap();
     assert_eq!(histogram.hot_spot, worst.hot_spot);
     let stress = store
-        .series(&run, &format!("hs:{}", worst.hot_spot))
+        .series(&run, &hot_spot_stress(&worst.hot_spot))
         .await
         .unwrap()
         .unwrap();

@@ -1,4 +1,6 @@
-//! Calendar dates of Unix times for axis labels (proleptic Gregorian, UTC).
+//! Calendar dates and timestamps of Unix times (proleptic Gregorian, UTC):
+//! the dashboard's axis labels and the times the store, the recordings and
+//! the pages name.
 
 /// The `YYYY-MM-DD` date (UTC) of a Unix time in seconds.
 ///

@@ -1,12 +1,12 @@
 //! A run's summary: drive modes, model-vs-measured fit per sensor, stress
 //! extremes and damage per hot spot.
 
-use hydrotwin_core::fatigue::{DamageModel, FatigueAccumulator, catalogue};
+use hydrotwin_core::fatigue::{DamageModel, FatigueAccumulator, FatigueError, catalogue};
 use hydrotwin_core::twin::RunOutput;
 use hydrotwin_core::twin::payload::{PayloadReport, PayloadSource};
 use serde::{Deserialize, Serialize};
 
-use super::fatigue::HYSTERESIS_MPA;
+use super::counting::HYSTERESIS_MPA;
 
 /// Fit of one sensor.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
@@ -119,19 +119,30 @@ pub struct RunSummary {
     pub machine_version: Option<i64>,
 }
 
+/// A hot spot of a run output whose stress could not be counted.
+#[derive(Debug, thiserror::Error)]
+#[error("hot spot {hot_spot}: {source}")]
+pub struct SummaryError {
+    pub hot_spot: String,
+    pub source: FatigueError,
+}
+
 impl RunSummary {
     /// The summary of a run output (damage of the run alone per hot spot).
-    pub fn of(machine: &str, output: &RunOutput) -> Result<Self, String> {
+    pub fn of(machine: &str, output: &RunOutput) -> Result<Self, SummaryError> {
         let hot_spots = output
             .hot_spots
             .iter()
             .map(|h| {
-                let curve = catalogue::curve(&h.curve).map_err(|e| format!("hot spot {}: {e}", h.name))?;
-                let mut acc = FatigueAccumulator::new(DamageModel::plain(curve), HYSTERESIS_MPA)
-                    .map_err(|e| format!("hot spot {}: {e}", h.name))?;
+                let at = |source| SummaryError {
+                    hot_spot: h.name.clone(),
+                    source,
+                };
+                let curve = catalogue::curve(&h.curve).map_err(at)?;
+                let mut acc = FatigueAccumulator::new(DamageModel::plain(curve), HYSTERESIS_MPA).map_err(at)?;
                 let mpa: Vec<f64> = h.stress_pa.iter().map(|s| s * 1e-6).collect();
-                acc.feed(&mpa).map_err(|e| format!("hot spot {}: {e}", h.name))?;
-                let report = acc.report().map_err(|e| format!("hot spot {}: {e}", h.name))?;
+                acc.feed(&mpa).map_err(at)?;
+                let report = acc.report().map_err(at)?;
                 Ok(HotSpotSummary {
                     id: h.name.clone(),
                     element: h.element.clone(),
@@ -143,7 +154,7 @@ impl RunSummary {
                     asset_damage: None,
                 })
             })
-            .collect::<Result<_, String>>()?;
+            .collect::<Result<_, SummaryError>>()?;
         Ok(RunSummary {
             machine: machine.to_string(),
             samples: output.time_s.len(),

@@ -1,13 +1,26 @@
-//! The router over a fresh SQLite store with one tenant, for the API tests
-//! that call it with `oneshot` (no jobs run unless a test starts them).
+//! The service's router over a fresh SQLite store with one tenant, for the
+//! tests that call it with `oneshot` (no jobs run unless a test starts them).
 
 use axum::http::StatusCode;
 use serde_json::Value;
 
-use super::test_client::request;
+use super::client::request;
 
-use crate::server::{UploadLimits, app_state, router};
+use crate::http::AppState;
+use crate::server::{app_state, router};
 use crate::store::{Store, new_id};
+use crate::telemetry::UploadLimits;
+
+/// The state of a service on `store` with `workers` job workers (none
+/// started) and the default upload limits.
+pub(crate) fn state_on(store: &Store, workers: usize) -> AppState {
+    app_state(store.clone(), workers, None, UploadLimits::default())
+}
+
+/// The whole service's router on `store`, without job workers.
+pub(crate) fn router_on(store: &Store) -> axum::Router {
+    router(state_on(store, 0))
+}
 
 /// A router, its store, a key of tenant `acme`, and the
 /// directory of the database (removed on drop).
@@ -42,9 +55,8 @@ impl TestApp {
     /// A new app on `store` (a fresh database), with a new tenant.
     pub async fn on(store: Store) -> Self {
         let (_, key) = store.create_key(&format!("acme-{}", new_id())).await.unwrap();
-        let state = app_state(store.clone(), 0, None, UploadLimits::default());
         TestApp {
-            router: router(state),
+            router: router_on(&store),
             store,
             key,
             dir: None,

@@ -13,21 +13,38 @@ use hydrotwin_core::fatigue::load_spectrum::{LoadSpectrum, load_spectrum};
 use hydrotwin_core::fatigue::scatter::Scatter;
 use hydrotwin_core::fatigue::stress_history::stress_history;
 use hydrotwin_core::fatigue::{
-    CivilDate, DamageModel, FatigueAccumulator, RemainingLife, UsageLog, UsagePeriod, catalogue, remaining_life,
+    CivilDate, DamageModel, FatigueAccumulator, FatigueError, RemainingLife, UsageLog, UsagePeriod, catalogue,
+    remaining_life,
 };
-use hydrotwin_core::machine::MachineDescription;
+use hydrotwin_core::machine::{MachineDescription, MachineError};
 use serde::Serialize;
 
-use super::fatigue::reference_curve;
+use super::counting::reference_curve;
 use super::summary::RunSummary;
 use crate::machine_source::resolve_machine;
-use crate::store::{Asset, DamagePoint, FatigueRow, HourMeterReading, Store, done_runs_in_time_order_in};
+use crate::store::{Asset, DamagePoint, FatigueRow, HourMeterReading, Store, StoreError, done_runs_in_time_order_in};
 
 /// Operating hours over which the damage rate for the remaining life is taken.
 pub const LIFE_WINDOW_HOURS: f64 = 1000.0;
 
-fn fault(e: impl std::fmt::Display) -> String {
-    e.to_string()
+/// Why an asset's life could not be reckoned.
+#[derive(Debug, thiserror::Error)]
+pub enum LifeError {
+    /// The store could not be read.
+    #[error(transparent)]
+    Store(#[from] StoreError),
+    /// A figure is out of its domain (a curve, a band, a spectrum).
+    #[error(transparent)]
+    Fatigue(#[from] FatigueError),
+    /// The asset's machine file does not parse.
+    #[error(transparent)]
+    Machine(#[from] MachineError),
+    /// A stored run summary is not one this service writes.
+    #[error(transparent)]
+    Summary(#[from] serde_json::Error),
+    /// The asset names a recording method this service does not know.
+    #[error("recording method {0} is not known")]
+    UnknownRecordingMethod(String),
 }
 
 /// The 95 % band of a hot spot's life from the uncertainty of its stresses.
@@ -167,11 +184,11 @@ pub struct AssetLife {
 }
 
 /// The design class of the machine `machine` of `tenant`, if its file declares one.
-pub async fn design_class_of(store: &Store, tenant: &str, machine: &str) -> Result<Option<DesignClass>, String> {
-    let Some(text) = resolve_machine(store, tenant, machine).await.map_err(fault)? else {
+pub async fn design_class_of(store: &Store, tenant: &str, machine: &str) -> Result<Option<DesignClass>, LifeError> {
+    let Some(text) = resolve_machine(store, tenant, machine).await? else {
         return Ok(None);
     };
-    let description = MachineDescription::parse(&text.text, text.format).map_err(fault)?;
+    let description = MachineDescription::parse(&text.text, text.format)?;
     Ok(description.design_class)
 }
 
@@ -188,7 +205,7 @@ fn date(life: &RemainingLife) -> Option<String> {
 }
 
 /// The life of every counted hot spot of the asset, as of `today`.
-pub async fn asset_life(store: &Store, asset: &Asset, today: CivilDate) -> Result<Vec<HotSpotLife>, String> {
+pub async fn asset_life(store: &Store, asset: &Asset, today: CivilDate) -> Result<Vec<HotSpotLife>, LifeError> {
     Ok(asset_life_report(store, asset, None, today).await?.hot_spots)
 }
 
@@ -198,23 +215,23 @@ pub async fn asset_life_report(
     asset: &Asset,
     design: Option<DesignClass>,
     today: CivilDate,
-) -> Result<AssetLife, String> {
-    let rows = store.fatigue_rows(&asset.id).await.map_err(fault)?;
-    let history = store.damage_history(&asset.id).await.map_err(fault)?;
-    let readings = store.hour_meter_readings(&asset.id).await.map_err(fault)?;
-    let calibration = store.calibration_uncertainties(&asset.id).await.map_err(fault)?;
+) -> Result<AssetLife, LifeError> {
+    let rows = store.fatigue_rows(&asset.id).await?;
+    let history = store.damage_history(&asset.id).await?;
+    let readings = store.hour_meter_readings(&asset.id).await?;
+    let calibration = store.calibration_uncertainties(&asset.id).await?;
     let method = asset
         .fields
         .recording_method
         .as_deref()
-        .map(|m| RecordingMethod::parse(m).ok_or_else(|| format!("recording method {m} is not known")))
+        .map(|m| RecordingMethod::parse(m).ok_or_else(|| LifeError::UnknownRecordingMethod(m.to_string())))
         .transpose()?;
     // seen hours: every counted duty cycle once (the hot spots share them)
     let mut runs_seen: Vec<(&str, f64)> = history.iter().map(|p| (p.run_id.as_str(), p.operating_hours)).collect();
     runs_seen.sort_by(|a, b| a.0.cmp(b.0));
     runs_seen.dedup_by(|a, b| a.0 == b.0);
     let seen_hours: f64 = runs_seen.iter().map(|r| r.1).sum();
-    let coverage = Coverage::new(seen_hours, declared_hours(&readings), method).map_err(fault)?;
+    let coverage = Coverage::new(seen_hours, declared_hours(&readings), method)?;
     let mut hot_spots = Vec::with_capacity(rows.len());
     for r in &rows {
         let points: Vec<&DamagePoint> = history.iter().filter(|p| p.hot_spot == r.hot_spot).collect();
@@ -249,9 +266,9 @@ fn hot_spot_life(
     coverage: &Coverage,
     calibration_uncertainty: f64,
     today: CivilDate,
-) -> Result<HotSpotLife, String> {
+) -> Result<HotSpotLife, LifeError> {
     let f = &asset.fields;
-    let curve = catalogue::curve(&r.curve).map_err(fault)?;
+    let curve = catalogue::curve(&r.curve)?;
     let mut log = UsageLog::default();
     let mut shares = Vec::with_capacity(points.len());
     for p in points {
@@ -259,8 +276,7 @@ fn hot_spot_life(
         log.push(UsagePeriod {
             operating_hours: p.operating_hours,
             damage,
-        })
-        .map_err(fault)?;
+        })?;
         shares.push(DamageShare {
             damage,
             damage_slope: p.damage_slope.unwrap_or(curve.first_slope()),
@@ -268,20 +284,20 @@ fn hot_spot_life(
         });
     }
     let operating_hours = log.periods.iter().map(|p| p.operating_hours).sum();
-    let rate = log.damage_rate(LIFE_WINDOW_HOURS).map_err(fault)?.unwrap_or(0.0);
-    let estimated = coverage.unseen_damage(r.damage).map_err(fault)?;
+    let rate = log.damage_rate(LIFE_WINDOW_HOURS)?.unwrap_or(0.0);
+    let estimated = coverage.unseen_damage(r.damage)?;
     let variable = r.damage + estimated;
     let total = f.prior_damage + variable;
     let life_at = |damage: f64, rate: f64| remaining_life(damage, f.allowed_damage, rate, f.hours_per_day, today);
-    let life = life_at(total, rate).map_err(fault)?;
-    let band = damage_band(&shares, calibration_uncertainty, Z_95).map_err(fault)?;
+    let life = life_at(total, rate)?;
+    let band = damage_band(&shares, calibration_uncertainty, Z_95)?;
     let (down, up) = ((-Z_95 * band.sd_ln_damage).exp(), (Z_95 * band.sd_ln_damage).exp());
-    let short = life_at(f.prior_damage + variable * up, rate * up).map_err(fault)?;
-    let long = life_at(f.prior_damage + variable * down, rate * down).map_err(fault)?;
+    let short = life_at(f.prior_damage + variable * up, rate * up)?;
+    let long = life_at(f.prior_damage + variable * down, rate * down)?;
     let mean = match Scatter::of_curve(&r.curve) {
         Some(scatter) => {
             let factor = scatter.mean_life_factor();
-            let m = life_at(total / factor, rate / factor).map_err(fault)?;
+            let m = life_at(total / factor, rate / factor)?;
             Some(MeanLife {
                 life_factor: factor,
                 damage: m.accumulated_damage,
@@ -295,19 +311,15 @@ fn hot_spot_life(
     let stress_history = match (&r.reference_state, r.max_stress_mpa, r.min_stress_mpa) {
         (Some(state), Some(max), Some(min)) => {
             let reference = DamageModel::plain(reference_curve(&curve)?);
-            let report = FatigueAccumulator::resume(reference, state.clone())
-                .and_then(|a| a.report())
-                .map_err(fault)?;
-            let seen =
-                stress_history(report.damage(), report.cycles(), max - min, curve.first_slope()).map_err(fault)?;
+            let report = FatigueAccumulator::resume(reference, state.clone()).and_then(|a| a.report())?;
+            let seen = stress_history(report.damage(), report.cycles(), max - min, curve.first_slope())?;
             let scale = if r.damage > 0.0 { variable / r.damage } else { 1.0 };
             let with_unseen = stress_history(
                 report.damage() * scale,
                 report.cycles() * scale,
                 max - min,
                 curve.first_slope(),
-            )
-            .map_err(fault)?;
+            )?;
             Some(StressHistoryView {
                 slope: seen.slope,
                 max_range_mpa: seen.max_range_mpa,
@@ -354,20 +366,18 @@ async fn duty(
     asset: &Asset,
     coverage: &Coverage,
     design: Option<DesignClass>,
-) -> Result<(Option<LoadSpectrumView>, Option<WorkingPeriodView>), String> {
+) -> Result<(Option<LoadSpectrumView>, Option<WorkingPeriodView>), LifeError> {
     let runs = {
-        let mut conn = store.pool().acquire().await.map_err(fault)?;
-        done_runs_in_time_order_in(&mut conn, &asset.id, None)
-            .await
-            .map_err(fault)?
+        let mut conn = store.pool().acquire().await.map_err(StoreError::from)?;
+        done_runs_in_time_order_in(&mut conn, &asset.id, None).await?
     };
     // each lift relative to its payload's rated mass
     let mut relative = Vec::new();
     for (id, _, _) in &runs {
-        let Some(text) = store.run_by_id(id).await.map_err(fault)?.and_then(|r| r.summary) else {
+        let Some(text) = store.run_by_id(id).await?.and_then(|r| r.summary) else {
             continue;
         };
-        let summary: RunSummary = serde_json::from_str(&text).map_err(fault)?;
+        let summary: RunSummary = serde_json::from_str(&text)?;
         for p in summary.payloads.iter().filter(|p| p.rated_mass_kg > 0.0) {
             relative.extend(p.lifts.iter().map(|l| l.mass_kg / p.rated_mass_kg));
         }
@@ -375,7 +385,7 @@ async fn duty(
     if relative.is_empty() {
         return Ok((None, None));
     }
-    let spectrum: LoadSpectrum = load_spectrum(&relative, 1.0).map_err(fault)?;
+    let spectrum: LoadSpectrum = load_spectrum(&relative, 1.0)?;
     let estimated_cycles = if coverage.seen_hours > 0.0 {
         spectrum.working_cycles * coverage.unseen_hours / coverage.seen_hours
     } else {
@@ -403,7 +413,7 @@ async fn duty(
             f1: coverage.f1,
         },
     ];
-    let used = working_period_use(&design, &periods).map_err(fault)?;
+    let used = working_period_use(&design, &periods)?;
     let per_hour = if coverage.seen_hours > 0.0 {
         spectrum.equivalent_rated_cycles / coverage.seen_hours
     } else {

@@ -123,6 +123,13 @@ impl From<StoreError> for ApiError {
     }
 }
 
+/// A refused upload: 422, its fault as the message.
+impl From<crate::telemetry::UploadError> for ApiError {
+    fn from(e: crate::telemetry::UploadError) -> Self {
+        ApiError::invalid(e.to_string())
+    }
+}
+
 impl From<crate::twin::TwinError> for ApiError {
     fn from(e: crate::twin::TwinError) -> Self {
         match e {

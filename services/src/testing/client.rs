@@ -1,6 +1,6 @@
 //! In-process requests through the router for the service's tests: a body
 //! of a content type (or none) with the tenant's key, the status and the
-//! answer back. `test_app::TestApp` wraps it with a store and a tenant.
+//! answer back. `app::TestApp` wraps it with a store and a tenant.
 
 use axum::body::Body;
 use axum::http::{Request, StatusCode, header};

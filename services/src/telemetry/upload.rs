@@ -9,9 +9,68 @@ use hydrotwin_core::machine::Machine;
 use hydrotwin_core::twin::{Channel, DutyCycle, RunError};
 use serde::{Deserialize, Deserializer};
 
+use super::upload_limits::UploadLimits;
+use super::{DutyCycleFile, Segment, SegmentError, TelemetryError, check_epoch_span, read_table, split_at_gaps};
 use crate::excerpt::{excerpt, excerpt_list};
-use crate::server::UploadLimits;
-use crate::telemetry::{DutyCycleFile, Segment, check_epoch_span, read_table, split_at_gaps};
+
+/// Why an upload is refused before anything of it is stored (the API
+/// answers each with a 422 whose message is this text). Names and values
+/// quoted from the upload are excerpts.
+#[derive(Debug, thiserror::Error)]
+pub enum UploadError {
+    /// The CSV is not a table of channels this service reads.
+    #[error(transparent)]
+    Table(#[from] TelemetryError),
+    /// Two CSV columns (1-based) carry the same name.
+    #[error("upload: line 1, columns {first} and {second}: both are named \"{name}\" (each channel once)")]
+    DuplicateColumn { first: usize, second: usize, name: String },
+    /// An epoch time `t` of the CSV outside the years this service accepts.
+    #[error("upload: line {line}, column \"t\": {reason}")]
+    Epoch { line: u64, reason: String },
+    /// The JSON does not parse or has another shape.
+    #[error("JSON: line {line}, column {column}: {what}")]
+    Json { line: usize, column: usize, what: String },
+    /// A time or value that is not finite, or times that do not increase.
+    #[error(transparent)]
+    Sample(RunError),
+    #[error("the duty cycle needs at least 2 samples, it has {samples}")]
+    TooFewSamples { samples: usize },
+    #[error("{samples} samples, more than the limit of {limit}")]
+    TooManySamples { samples: usize, limit: usize },
+    /// Two samples closer than the rate limit allows (`sample` is the later).
+    #[error("channel \"time_s\", sample {sample}: step {step_s} s, faster than the limit of {limit_hz} Hz")]
+    TooFast { sample: usize, step_s: f64, limit_hz: f64 },
+    #[error("channel \"time_s\", sample 0: the first time must be 0, found {first_s}")]
+    NotFromZero { first_s: f64 },
+    /// A channel the machine has no input or sensor for (`known`: those it has).
+    #[error("channel \"{channel}\": machine {machine} has no input or sensor with this channel (channels: {known})")]
+    UnknownChannel {
+        channel: String,
+        machine: String,
+        known: String,
+    },
+    #[error("channel \"{channel}\": no samples")]
+    EmptyChannel { channel: String },
+    #[error("no channels (machine {machine} knows: {known})")]
+    NoChannels { machine: String, known: String },
+    /// `what` (the duty cycle, or a stretch of it) drives no input of the
+    /// machine and the caller did not ask for the machine's own scenario.
+    #[error(
+        "no channel drives an input of machine {machine}: {what} has only {channels} (channels that drive inputs: \
+         {driving}); add ?scenario=true to run the machine's own scenario for its inputs"
+    )]
+    NoDrivingChannel {
+        machine: String,
+        what: String,
+        channels: String,
+        driving: String,
+    },
+    /// The upload cannot be split at its gaps (`at`: where, `line N` or `sample k`).
+    #[error("{at}: {source}")]
+    Gaps { at: String, source: SegmentError },
+    #[error("duration {total_s} s exceeds the limit of {limit_s} s")]
+    TooLong { total_s: f64, limit_s: f64 },
+}
 
 /// A JSON duty cycle: times and one array per channel (`null` = missing sample).
 #[derive(Clone, Debug, Deserialize, utoipa::ToSchema)]
@@ -73,16 +132,15 @@ impl ParsedUpload {
 /// Parses a CSV upload: column names unique; epoch times `t` within
 /// 1970..2200 (the error names the line and says when they look like
 /// milliseconds).
-pub fn parse_csv(body: &[u8]) -> Result<ParsedUpload, String> {
-    let table = read_table(body, "upload").map_err(|e| e.to_string())?;
+pub fn parse_csv(body: &[u8]) -> Result<ParsedUpload, UploadError> {
+    let table = read_table(body, "upload")?;
     for (j, name) in table.columns.iter().enumerate() {
         if let Some(i) = table.columns[..j].iter().position(|c| c == name) {
-            return Err(format!(
-                "upload: line 1, columns {} and {}: both are named \"{}\" (each channel once)",
-                i + 1,
-                j + 1,
-                excerpt(name)
-            ));
+            return Err(UploadError::DuplicateColumn {
+                first: i + 1,
+                second: j + 1,
+                name: excerpt(name).into_owned(),
+            });
         }
     }
     let epoch = table.columns.first().is_some_and(|c| c == "t");
@@ -92,11 +150,11 @@ pub fn parse_csv(body: &[u8]) -> Result<ParsedUpload, String> {
         && let Some(times) = table.samples.first()
         && let (Some(Some(t0)), Some(Some(t1))) = (times.first(), times.last())
     {
-        check_epoch_span(*t0, 0.0).map_err(|e| format!("upload: line {}, column \"t\": {e}", lines[0]))?;
-        check_epoch_span(*t1, 0.0)
-            .map_err(|e| format!("upload: line {}, column \"t\": {e}", lines[lines.len() - 1]))?;
+        let at = |line: u64| move |reason| UploadError::Epoch { line, reason };
+        check_epoch_span(*t0, 0.0).map_err(at(lines[0]))?;
+        check_epoch_span(*t1, 0.0).map_err(at(lines[lines.len() - 1]))?;
     }
-    let file = DutyCycleFile::from_table(table).map_err(|e| e.to_string())?;
+    let file = DutyCycleFile::from_table(table)?;
     Ok(ParsedUpload {
         start_s: if epoch { first } else { None },
         duty: file.duty,
@@ -105,7 +163,7 @@ pub fn parse_csv(body: &[u8]) -> Result<ParsedUpload, String> {
 }
 
 /// Parses a JSON upload (a channel named twice is an error).
-pub fn parse_json(body: &[u8]) -> Result<ParsedUpload, String> {
+pub fn parse_json(body: &[u8]) -> Result<ParsedUpload, UploadError> {
     let json: JsonDutyCycle = serde_json::from_slice(body).map_err(|e| json_error(&e))?;
     Ok(ParsedUpload {
         start_s: json.start_s,
@@ -126,11 +184,15 @@ pub fn parse_json(body: &[u8]) -> Result<ParsedUpload, String> {
 
 /// A JSON syntax or shape error: where it is, and the parser's text (which
 /// may quote the input) as an excerpt.
-fn json_error(e: &serde_json::Error) -> String {
+fn json_error(e: &serde_json::Error) -> UploadError {
     let full = e.to_string();
     let position = format!(" at line {} column {}", e.line(), e.column());
     let what = full.strip_suffix(&position).unwrap_or(&full);
-    format!("JSON: line {}, column {}: {}", e.line(), e.column(), excerpt(what))
+    UploadError::Json {
+        line: e.line(),
+        column: e.column(),
+        what: excerpt(what).into_owned(),
+    }
 }
 
 /// The channels of `machine` that drive an input.
@@ -143,26 +205,30 @@ fn driving_channels(machine: &Machine) -> Vec<&str> {
 /// it drives or a sensor it is compared with), at least one channel driving
 /// an input unless `scenario` (the caller asks for the machine's own
 /// scenario for the inputs no channel drives), rate and length limits.
-pub fn validate(duty: &DutyCycle, machine: &Machine, limits: &UploadLimits, scenario: bool) -> Result<(), String> {
-    duty.check().map_err(|e| match e {
-        RunError::Input {
-            channel,
-            sample,
-            message,
-        } => RunError::Input {
-            channel: excerpt(&channel).into_owned(),
-            sample,
-            message,
-        }
-        .to_string(),
-        other => other.to_string(),
+pub fn validate(duty: &DutyCycle, machine: &Machine, limits: &UploadLimits, scenario: bool) -> Result<(), UploadError> {
+    duty.check().map_err(|e| {
+        UploadError::Sample(match e {
+            RunError::Input {
+                channel,
+                sample,
+                message,
+            } => RunError::Input {
+                channel: excerpt(&channel).into_owned(),
+                sample,
+                message,
+            },
+            other => other,
+        })
     })?;
     let n = duty.time_s.len();
     if n < 2 {
-        return Err(format!("the duty cycle needs at least 2 samples, it has {n}"));
+        return Err(UploadError::TooFewSamples { samples: n });
     }
     if n > limits.max_samples {
-        return Err(format!("{n} samples, more than the limit of {}", limits.max_samples));
+        return Err(UploadError::TooManySamples {
+            samples: n,
+            limit: limits.max_samples,
+        });
     }
     let min_step = 1.0 / limits.max_rate_hz;
     if let Some(i) = duty
@@ -170,41 +236,39 @@ pub fn validate(duty: &DutyCycle, machine: &Machine, limits: &UploadLimits, scen
         .windows(2)
         .position(|w| w[1] - w[0] < min_step * (1.0 - 1e-9))
     {
-        return Err(format!(
-            "channel \"time_s\", sample {}: step {} s, faster than the limit of {} Hz",
-            i + 1,
-            duty.time_s[i + 1] - duty.time_s[i],
-            limits.max_rate_hz
-        ));
+        return Err(UploadError::TooFast {
+            sample: i + 1,
+            step_s: duty.time_s[i + 1] - duty.time_s[i],
+            limit_hz: limits.max_rate_hz,
+        });
     }
     if duty.time_s[0] != 0.0 {
-        return Err(format!(
-            "channel \"time_s\", sample 0: the first time must be 0, found {}",
-            duty.time_s[0]
-        ));
+        return Err(UploadError::NotFromZero {
+            first_s: duty.time_s[0],
+        });
     }
     let driving = driving_channels(machine);
     let mut known = driving.clone();
     known.extend(machine.sensors.iter().map(|s| s.channel.as_str()));
     for c in &duty.channels {
         if !known.contains(&c.name.as_str()) {
-            return Err(format!(
-                "channel \"{}\": machine {} has no input or sensor with this channel (channels: {})",
-                excerpt(&c.name),
-                machine.description.name,
-                known.join(", ")
-            ));
+            return Err(UploadError::UnknownChannel {
+                channel: excerpt(&c.name).into_owned(),
+                machine: machine.description.name.clone(),
+                known: known.join(", "),
+            });
         }
         if c.values.iter().all(|v| v.is_nan()) {
-            return Err(format!("channel \"{}\": no samples", excerpt(&c.name)));
+            return Err(UploadError::EmptyChannel {
+                channel: excerpt(&c.name).into_owned(),
+            });
         }
     }
     if duty.channels.is_empty() {
-        return Err(format!(
-            "no channels (machine {} knows: {})",
-            machine.description.name,
-            known.join(", ")
-        ));
+        return Err(UploadError::NoChannels {
+            machine: machine.description.name.clone(),
+            known: known.join(", "),
+        });
     }
     if !scenario && !duty.channels.iter().any(|c| driving.contains(&c.name.as_str())) {
         return Err(no_driving_channel(machine, duty, "the duty cycle"));
@@ -213,15 +277,14 @@ pub fn validate(duty: &DutyCycle, machine: &Machine, limits: &UploadLimits, scen
 }
 
 /// The error of telemetry that drives no input of `machine`.
-fn no_driving_channel(machine: &Machine, duty: &DutyCycle, what: &str) -> String {
+fn no_driving_channel(machine: &Machine, duty: &DutyCycle, what: &str) -> UploadError {
     let names: Vec<&str> = duty.channels.iter().map(|c| c.name.as_str()).collect();
-    format!(
-        "no channel drives an input of machine {}: {what} has only {} (channels that drive inputs: {}); \
-         add ?scenario=true to run the machine's own scenario for its inputs",
-        machine.description.name,
-        excerpt_list(&names),
-        driving_channels(machine).join(", ")
-    )
+    UploadError::NoDrivingChannel {
+        machine: machine.description.name.clone(),
+        what: what.to_string(),
+        channels: excerpt_list(&names),
+        driving: driving_channels(machine).join(", "),
+    }
 }
 
 /// Splits a validated upload where its samples stop for longer than
@@ -234,9 +297,12 @@ pub fn split(
     machine: &Machine,
     limits: &UploadLimits,
     scenario: bool,
-) -> Result<Vec<Segment>, String> {
-    let mut segments = split_at_gaps(&parsed.duty, limits.max_gap_s, limits.max_segments)
-        .map_err(|e| format!("{}: {e}", parsed.place(e.sample())))?;
+) -> Result<Vec<Segment>, UploadError> {
+    let mut segments =
+        split_at_gaps(&parsed.duty, limits.max_gap_s, limits.max_segments).map_err(|source| UploadError::Gaps {
+            at: parsed.place(source.sample()),
+            source,
+        })?;
     let driving = driving_channels(machine);
     for s in &mut segments {
         s.duty.channels.retain(|c| c.values.iter().any(|v| !v.is_nan()));
@@ -247,10 +313,10 @@ pub fn split(
     }
     let total: f64 = segments.iter().map(|s| s.duty.end_time().unwrap_or(0.0)).sum();
     if total > limits.max_duration_s {
-        return Err(format!(
-            "duration {total} s exceeds the limit of {} s",
-            limits.max_duration_s
-        ));
+        return Err(UploadError::TooLong {
+            total_s: total,
+            limit_s: limits.max_duration_s,
+        });
     }
     Ok(segments)
 }
@@ -272,21 +338,25 @@ mod tests {
         let limits = UploadLimits::default();
         let ok = parse_csv(b"time_s,spool_lift_pct\n0,0\n0.01,10\n0.02,20\n").unwrap();
         validate(&ok.duty, &m, &limits, false).unwrap();
-        let back = parse_csv(b"time_s,spool_lift_pct\n0,0\n0.02,10\n0.01,20\n").unwrap_err();
+        let back = parse_csv(b"time_s,spool_lift_pct\n0,0\n0.02,10\n0.01,20\n")
+            .unwrap_err()
+            .to_string();
         assert!(
             back.contains("line 4") && back.contains("time does not increase"),
             "{back}"
         );
         let unknown = parse_csv(b"time_s,flux_capacitor_pct\n0,0\n0.01,1\n").unwrap();
-        let e = validate(&unknown.duty, &m, &limits, false).unwrap_err();
+        let e = validate(&unknown.duty, &m, &limits, false).unwrap_err().to_string();
         assert!(
             e.contains("flux_capacitor_pct") && e.contains("no input or sensor"),
             "{e}"
         );
         let fast = parse_csv(b"time_s,spool_lift_pct\n0,0\n0.0001,10\n").unwrap();
-        let e = validate(&fast.duty, &m, &limits, false).unwrap_err();
+        let e = validate(&fast.duty, &m, &limits, false).unwrap_err().to_string();
         assert!(e.contains("1000 Hz"), "{e}");
-        let inf = parse_csv(b"time_s,spool_lift_pct\n0,0\n0.01,inf\n").unwrap_err();
+        let inf = parse_csv(b"time_s,spool_lift_pct\n0,0\n0.01,inf\n")
+            .unwrap_err()
+            .to_string();
         assert!(inf.contains("line 3") && inf.contains("not a number"), "{inf}");
     }
 
@@ -295,7 +365,7 @@ mod tests {
     #[test]
     fn json_errors_quote_an_excerpt() {
         let bad = format!(r#"{{"time_s":[0,"{}"],"channels":{{}}}}"#, "q".repeat(100_000));
-        let e = parse_json(bad.as_bytes()).unwrap_err();
+        let e = parse_json(bad.as_bytes()).unwrap_err().to_string();
         assert!(
             e.len() < 200 && e.starts_with("JSON: line 1, column ") && e.contains('…'),
             "{e}"
@@ -303,7 +373,9 @@ mod tests {
         let name = "n".repeat(100_000);
         let json = format!(r#"{{"time_s":[0,0.5],"channels":{{"{name}":[0,1]}}}}"#);
         let parsed = parse_json(json.as_bytes()).unwrap();
-        let e = validate(&parsed.duty, &cmm(), &UploadLimits::default(), false).unwrap_err();
+        let e = validate(&parsed.duty, &cmm(), &UploadLimits::default(), false)
+            .unwrap_err()
+            .to_string();
         assert!(e.len() < 600 && e.contains("no input or sensor"), "{e}");
     }
 
@@ -317,7 +389,7 @@ mod tests {
         let csv = b"time_s,spool_lift_pct,p_lift_a_bar\n0,0,100\n0.01,10,101\n60,,102\n60.01,,103\n";
         let parsed = parse_csv(csv).unwrap();
         validate(&parsed.duty, &m, &limits, false).unwrap();
-        let e = split(&parsed, &m, &limits, false).unwrap_err();
+        let e = split(&parsed, &m, &limits, false).unwrap_err().to_string();
         assert!(
             e.contains("no channel drives") && e.contains("the stretch of samples from line 4"),
             "{e}"

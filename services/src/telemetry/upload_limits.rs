@@ -1,11 +1,5 @@
-//! What every handler shares.
-
-use std::sync::Arc;
-
-use super::CpuGate;
-use super::auth_failures::AuthFailures;
-use crate::jobs::{Jobs, Metrics};
-use crate::store::Store;
+//! How much telemetry one upload may carry: body size, samples, rate,
+//! duration, gaps and the duty cycles it may be split into.
 
 /// Upload limits.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -36,26 +30,4 @@ impl Default for UploadLimits {
             max_segments: 100,
         }
     }
-}
-
-/// Shared state of the HTTP handlers.
-#[derive(Clone, Debug)]
-pub struct AppState {
-    pub store: Store,
-    pub jobs: Jobs,
-    pub metrics: Arc<Metrics>,
-    pub limits: UploadLimits,
-    /// CPU-bound work of the handlers, off the runtime.
-    pub cpu: CpuGate,
-    pub auth: AuthPolicy,
-}
-
-/// How clients authenticate beyond their keys.
-#[derive(Clone, Debug, Default)]
-pub struct AuthPolicy {
-    /// Limit on failed authentications per client address (off: `None`).
-    pub failures: Option<Arc<AuthFailures>>,
-    /// The service is reached over https (its public URL says so): the
-    /// dashboard's session cookie is always `Secure`.
-    pub public_https: bool,
 }
