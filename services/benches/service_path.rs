@@ -46,9 +46,9 @@
 //! simulation is mostly building the Rerun recording (about 25 MB for this
 //! run).
 
-use std::io::{BufRead, BufReader};
-use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Stdio};
+#[path = "../tests/common/mod.rs"]
+mod common;
+
 use std::sync::{Arc, Barrier};
 use std::time::{Duration, Instant};
 
@@ -57,73 +57,12 @@ use hydrotwin_core::twin::{self, RunOptions};
 use hydrotwin_service::telemetry::{DutyCycleFile, read_table};
 use serde_json::{Value, json};
 
-const BIN: &str = env!("CARGO_BIN_EXE_hydrotwin");
+use common::{Serve, Server, TempDir, create_key, data, shifted};
+
 const CONCURRENT_UPLOADS: usize = 50;
-
-fn data(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/data").join(name)
-}
-
-/// A running `hydrotwin serve` on a temporary SQLite file, killed on drop.
-struct Server {
-    child: Child,
-    base: String,
-    dir: PathBuf,
-    database: String,
-}
-
-impl Server {
-    fn start() -> Server {
-        let dir = std::env::temp_dir().join(format!("hydrotwin-bench-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        let database = format!("sqlite://{}", dir.join("bench.db").display());
-        let mut child = Command::new(BIN)
-            .args(["serve", "--addr", "127.0.0.1:0", "--database", &database])
-            .stdout(Stdio::piped())
-            .stderr(Stdio::null())
-            .spawn()
-            .expect("hydrotwin serve starts");
-        let mut line = String::new();
-        BufReader::new(child.stdout.take().unwrap())
-            .read_line(&mut line)
-            .unwrap();
-        let base = line
-            .trim()
-            .strip_prefix("listening on ")
-            .unwrap_or_else(|| panic!("unexpected first line {line:?}"))
-            .to_string();
-        Server {
-            child,
-            base,
-            dir,
-            database,
-        }
-    }
-}
-
-impl Drop for Server {
-    fn drop(&mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
-        let _ = std::fs::remove_dir_all(&self.dir);
-    }
-}
 
 fn new_agent() -> ureq::Agent {
     ureq::Agent::new_with_config(ureq::config::Config::builder().http_status_as_error(false).build())
-}
-
-/// An epoch-timed (`t`) CSV with every time `offset_s` later.
-fn shifted(csv: &[u8], offset_s: f64) -> Vec<u8> {
-    let text = std::str::from_utf8(csv).unwrap();
-    let mut lines = text.lines();
-    let mut out = format!("{}\n", lines.next().unwrap());
-    for line in lines {
-        let (t, rest) = line.split_once(',').unwrap();
-        out.push_str(&format!("{:.2},{rest}\n", t.parse::<f64>().unwrap() + offset_s));
-    }
-    out.into_bytes()
 }
 
 fn request(agent: &ureq::Agent, method: &str, url: &str, key: &str, body: Option<(&str, &[u8])>) -> (u16, Value) {
@@ -211,13 +150,9 @@ fn main() {
         .collect();
     let core_median = median(&mut core_s);
 
-    let server = Server::start();
-    let out = Command::new(BIN)
-        .args(["keys", "create", "--tenant", "bench", "--database", &server.database])
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let key = String::from_utf8(out.stdout).unwrap().trim().to_string();
+    let dir = TempDir::new("bench");
+    let server = Serve::on(&dir.database()).start();
+    let key = create_key(&dir.database(), "bench");
     let agent = new_agent();
 
     // a) the whole path, one fresh asset per sample

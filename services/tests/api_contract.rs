@@ -12,15 +12,15 @@
 //! one). Without it the tests fail under `CI` and otherwise print a
 //! `SKIPPED` line.
 
-use std::io::{BufRead, BufReader, Read};
-use std::path::PathBuf;
-use std::process::{Child, Command, Stdio};
+mod common;
+
+use std::io::Read;
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
+use common::{Serve, Server, TempDir, create_key};
 use hydrotwin_service::test_prerequisite;
 use serde_json::Value;
-
-const BIN: &str = env!("CARGO_BIN_EXE_hydrotwin");
 
 /// Time budget of the schemathesis run, s (it stops generating then).
 const FUZZ_BUDGET_S: u64 = 100;
@@ -57,76 +57,14 @@ fn python_with_checkers(test: &str) -> Option<String> {
     None
 }
 
-/// A temporary directory removed on drop.
-struct TempDir(PathBuf);
-
-impl TempDir {
-    fn new(test: &str) -> Self {
-        let p = std::env::temp_dir().join(format!("hydrotwin-contract-{}-{test}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&p);
-        std::fs::create_dir_all(&p).unwrap();
-        TempDir(p)
-    }
-    fn database(&self) -> String {
-        format!("sqlite://{}", self.0.join("service.db").display())
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-/// A running `hydrotwin serve`, killed on drop; its log goes to a file.
-struct Server {
-    child: Child,
-    base: String,
-    log: PathBuf,
-}
-
-impl Server {
-    fn start(dir: &TempDir, extra: &[&str]) -> Server {
-        let log = dir.0.join("service.log");
-        let mut child = Command::new(BIN)
-            .args(["serve", "--addr", "127.0.0.1:0", "--database", &dir.database()])
-            .args(extra)
-            .env("RUST_LOG", "info")
-            .stdout(Stdio::piped())
-            .stderr(std::fs::File::create(&log).unwrap())
-            .spawn()
-            .expect("hydrotwin serve starts");
-        let mut line = String::new();
-        BufReader::new(child.stdout.take().unwrap())
-            .read_line(&mut line)
-            .unwrap();
-        let base = line
-            .trim()
-            .strip_prefix("listening on ")
-            .unwrap_or_else(|| panic!("unexpected first line {line:?}"))
-            .to_string();
-        Server { child, base, log }
-    }
-
-    fn log(&self) -> String {
-        std::fs::read_to_string(&self.log).unwrap_or_default()
-    }
-}
-
-impl Drop for Server {
-    fn drop(&mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
-    }
-}
-
-fn new_key(dir: &TempDir, tenant: &str) -> String {
-    let out = Command::new(BIN)
-        .args(["keys", "create", "--tenant", tenant, "--database", &dir.database()])
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    String::from_utf8(out.stdout).unwrap().trim().to_string()
+/// `hydrotwin serve` on a SQLite file in `dir`, with `extra` arguments;
+/// its info-level log goes to `service.log` there.
+fn start_server(dir: &TempDir, extra: &[&str]) -> Server {
+    Serve::on(&dir.database())
+        .args(extra)
+        .env("RUST_LOG", "info")
+        .log_to(&dir.join("service.log"))
+        .start()
 }
 
 fn openapi_document(server: &Server) -> Value {
@@ -163,8 +101,8 @@ fn the_openapi_document_is_valid_openapi_3_1() {
     let Some(python) = python_with_checkers("api_contract the_openapi_document_is_valid_openapi_3_1") else {
         return;
     };
-    let dir = TempDir::new("validate");
-    let server = Server::start(&dir, &["--workers", "0"]);
+    let dir = TempDir::new("contract-validate");
+    let server = start_server(&dir, &["--workers", "0"]);
     let doc = openapi_document(&server);
     assert_eq!(
         doc["openapi"].as_str().map(|v| &v[..3]),
@@ -179,12 +117,12 @@ fn the_openapi_document_is_valid_openapi_3_1() {
         .as_object_mut()
         .unwrap()
         .remove("description");
-    let broken_path = dir.0.join("broken.json");
+    let broken_path = dir.join("broken.json");
     std::fs::write(&broken_path, serde_json::to_vec(&broken).unwrap()).unwrap();
     let verdict = validate(&python, &broken_path).expect_err("a response without description is invalid");
     assert!(verdict.contains("description"), "{verdict}");
 
-    let path = dir.0.join("openapi.json");
+    let path = dir.join("openapi.json");
     std::fs::write(&path, serde_json::to_vec(&doc).unwrap()).unwrap();
     if let Err(verdict) = validate(&python, &path) {
         panic!("the service's OpenAPI document is not valid OpenAPI 3.1:\n{verdict}");
@@ -207,13 +145,13 @@ fn schemathesis_finds_no_server_error_and_no_schema_violation() {
     let Some(python) = python_with_checkers(test) else {
         return;
     };
-    let dir = TempDir::new("fuzz");
-    let key = new_key(&dir, "fuzz");
-    let server = Server::start(&dir, &["--workers", "1", "--run-wall-time-s", "30"]);
+    let dir = TempDir::new("contract-fuzz");
+    let key = create_key(&dir.database(), "fuzz");
+    let server = start_server(&dir, &["--workers", "1", "--run-wall-time-s", "30"]);
     // The stateful phase follows the document's own links (asset -> upload ->
     // run -> series): links guessed from path names would, for instance, take
     // an asset without a recalibration policy for one whose policy was made.
-    let config = dir.0.join("schemathesis.toml");
+    let config = dir.join("schemathesis.toml");
     std::fs::write(&config, "[phases.stateful.inference]\nalgorithms = []\n").unwrap();
     let started = Instant::now();
     let mut child = Command::new(&python)
@@ -234,7 +172,7 @@ fn schemathesis_finds_no_server_error_and_no_schema_violation() {
         .args(["--workers", "2", "--generation-deterministic"])
         .args(["--suppress-health-check", "all", "--no-color"])
         .env_remove("SCHEMATHESIS_HOOKS")
-        .current_dir(&dir.0)
+        .current_dir(dir.path())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()

@@ -9,13 +9,15 @@
 //! Without Chromium the tests fail under `CI` and otherwise print a
 //! `SKIPPED` line on stderr (`apt-get install -y chromium chromium-driver`).
 
-use std::io::{BufRead, BufReader};
+mod common;
+
 use std::net::SocketAddr;
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Stdio};
+use std::process::Command;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
+use common::{Serve, Server, TempDir, get};
 use hydrotwin_core::fatigue::{count_reversals, extract_reversals};
 use hydrotwin_service::dashboard::view_model::*;
 use hydrotwin_service::dashboard::{MemoryDashboardData, MemoryTenant, router};
@@ -511,77 +513,42 @@ fn dashboard_renders_in_headless_chromium() {
 /// `hydrotwin serve --demo` on a temporary SQLite file, killed (and the file
 /// removed) on drop.
 struct DemoServer {
-    child: Child,
-    dir: PathBuf,
+    server: Server,
     base: String,
     key: String,
+    // after `server`: the directory is removed once the process is gone
+    _dir: TempDir,
 }
 
 impl DemoServer {
     fn start() -> DemoServer {
-        let dir = std::env::temp_dir().join(format!("hydrotwin-browser-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).expect("temporary directory");
-        let database = format!("sqlite://{}", dir.join("demo.db").display());
-        let mut child = Command::new(env!("CARGO_BIN_EXE_hydrotwin"))
-            .args([
-                "serve",
-                "--demo",
-                "--addr",
-                "127.0.0.1:0",
-                "--workers",
-                "2",
-                "--database",
-            ])
-            .arg(&database)
-            .stdout(Stdio::piped())
-            .stderr(Stdio::null())
-            .spawn()
-            .expect("hydrotwin serve starts");
-        let mut reader = BufReader::new(child.stdout.take().expect("stdout"));
-        let mut line = |prefix: &str| {
-            let mut text = String::new();
-            reader.read_line(&mut text).expect("a printed line");
-            text.trim()
-                .strip_prefix(prefix)
-                .unwrap_or_else(|| panic!("expected {prefix:?}, got {text:?}"))
-                .to_string()
-        };
-        let base = line("listening on ");
-        let key = line("demo tenant key: ");
-        DemoServer { child, dir, base, key }
+        let dir = TempDir::new("browser");
+        let (server, printed) = Serve::on(&dir.database())
+            .args(&["--demo", "--workers", "2"])
+            .start_printing(2);
+        let prefix = "demo tenant key: ";
+        let key = printed[1]
+            .strip_prefix(prefix)
+            .unwrap_or_else(|| panic!("expected {prefix:?}, got {:?}", printed[1]))
+            .to_string();
+        DemoServer {
+            base: server.base.clone(),
+            server,
+            key,
+            _dir: dir,
+        }
     }
 
-    /// GET of the JSON API with the demo key, on a new connection each time
-    /// (no pooled connection outlives a server).
+    /// GET of the JSON API with the demo key.
     fn api(&self, path: &str) -> Value {
-        let url = format!("{}/api/v1{path}", self.base);
-        let agent = ureq::Agent::new_with_config(ureq::config::Config::builder().max_idle_connections(0).build());
-        let response = agent
-            .get(&url)
-            .header("Authorization", &format!("Bearer {}", self.key))
-            .call()
-            .unwrap_or_else(|e| panic!("GET {path}: {e}"));
-        serde_json::from_str(&response.into_body().read_to_string().expect("body")).expect("JSON")
+        let (status, body) = self.api_status(path);
+        assert!((200..300).contains(&status), "GET {path}: {status} {body}");
+        body
     }
 
     /// GET of the JSON API with the demo key: its status and body.
     fn api_status(&self, path: &str) -> (u16, Value) {
-        let url = format!("{}/api/v1{path}", self.base);
-        let agent = ureq::Agent::new_with_config(
-            ureq::config::Config::builder()
-                .max_idle_connections(0)
-                .http_status_as_error(false)
-                .build(),
-        );
-        let response = agent
-            .get(&url)
-            .header("Authorization", &format!("Bearer {}", self.key))
-            .call()
-            .unwrap_or_else(|e| panic!("GET {path}: {e}"));
-        let status = response.status().as_u16();
-        let text = response.into_body().read_to_string().expect("body");
-        (status, serde_json::from_str(&text).unwrap_or(Value::Null))
+        get(&self.server, &format!("/api/v1{path}"), &self.key)
     }
 
     /// Waits until every asset with automatic recalibration has a finished
@@ -620,14 +587,6 @@ impl DemoServer {
             );
             std::thread::sleep(Duration::from_millis(200));
         }
-    }
-}
-
-impl Drop for DemoServer {
-    fn drop(&mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
-        let _ = std::fs::remove_dir_all(&self.dir);
     }
 }
 

@@ -7,53 +7,21 @@
 //! Needs bash, curl and jq on PATH; without them the test fails under `CI`
 //! and otherwise prints a `SKIPPED` line.
 
-use std::io::{BufRead, BufReader, Read};
-use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Stdio};
+mod common;
+
+use std::io::Read;
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
+use common::{BIN, Serve, TempDir, repository};
 use hydrotwin_service::test_prerequisite;
 use serde_json::Value;
-
-const BIN: &str = env!("CARGO_BIN_EXE_hydrotwin");
 
 /// The first and last line of the README steps in docs/quickstart.sh.
 const STEPS_BEGIN: &str = "# README steps begin";
 const STEPS_END: &str = "# README steps end";
 /// The comment in README.md above the fenced block that shows them.
 const README_MARK: &str = "<!-- the steps of docs/quickstart.sh -->";
-
-fn repository() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
-
-/// A temporary directory removed on drop.
-struct TempDir(PathBuf);
-
-impl TempDir {
-    fn new() -> Self {
-        let p = std::env::temp_dir().join(format!("hydrotwin-quickstart-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&p);
-        std::fs::create_dir_all(&p).unwrap();
-        TempDir(p)
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-/// A child process killed on drop.
-struct Killed(Child);
-
-impl Drop for Killed {
-    fn drop(&mut self) {
-        let _ = self.0.kill();
-        let _ = self.0.wait();
-    }
-}
 
 /// The lines between `begin` and `end` (both excluded), trailing blanks trimmed.
 fn between<'a>(text: &'a str, begin: &str, end: &str) -> Vec<&'a str> {
@@ -94,32 +62,10 @@ fn quickstart_script_reaches_a_remaining_life_on_a_real_server() {
             return;
         }
     }
-    let dir = TempDir::new();
-    let database = format!("sqlite://{}", dir.0.join("hydrotwin.db").display());
-    let mut server = Command::new(BIN)
-        .args([
-            "serve",
-            "--addr",
-            "127.0.0.1:0",
-            "--workers",
-            "1",
-            "--database",
-            &database,
-        ])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("hydrotwin serve starts");
-    let mut first = String::new();
-    BufReader::new(server.stdout.take().unwrap())
-        .read_line(&mut first)
-        .unwrap();
-    let _server = Killed(server);
-    let url = first
-        .trim()
-        .strip_prefix("listening on ")
-        .unwrap_or_else(|| panic!("unexpected first line {first:?}"))
-        .to_string();
+    let dir = TempDir::new("quickstart");
+    let database = dir.database();
+    let server = Serve::on(&database).args(&["--workers", "1"]).start();
+    let url = server.base.clone();
 
     let mut script = Command::new("bash")
         .arg("docs/quickstart.sh")

@@ -8,48 +8,24 @@
 //! two pools count the asset's runs concurrently. A worker that loses its
 //! lease mid-run stops its simulation and keeps nothing.
 
+mod common;
+
 use std::collections::BTreeSet;
-use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
+use common::{TempDir, core_run, data, fresh_postgres_database, recorded_duty};
 use hydrotwin_core::fatigue::{DamageModel, FatigueAccumulator, catalogue};
-use hydrotwin_core::machine::builtin;
-use hydrotwin_core::twin::{self, CancelFlag, DutyCycle, RunOptions, RunOutput};
+use hydrotwin_core::twin::{CancelFlag, DutyCycle, RunOutput};
 use hydrotwin_service::domain::HYSTERESIS_MPA;
 use hydrotwin_service::jobs::{Jobs, Metrics, RunLimits, RunOutcome, execute_run};
-use hydrotwin_service::store::{Lease, NewAsset, NewDutyCycle, RunStatus, Store, new_id};
-use hydrotwin_service::telemetry::{DutyCycleFile, read_table};
+use hydrotwin_service::store::{Lease, NewAsset, NewDutyCycle, RunStatus, Store};
 use hydrotwin_service::test_prerequisite;
 use tokio::sync::watch;
 
-fn data(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/data").join(name)
-}
-
-fn duty(file: &Path) -> DutyCycle {
-    let table = read_table(std::fs::File::open(file).unwrap(), "recorded").unwrap();
-    DutyCycleFile::from_table(table).unwrap().duty
-}
-
-fn core_run(duty: &DutyCycle) -> RunOutput {
-    let mut m = builtin::find("cmm-lift").unwrap().build().unwrap();
-    twin::run(&mut m, Some(duty), &RunOptions::default(), &mut |_| {}).unwrap()
-}
-
-/// A new, empty database on the PostgreSQL server of `url`; its URL.
-async fn fresh_postgres_database(url: &str) -> String {
-    use sqlx::Connection;
-    sqlx::any::install_default_drivers();
-    let (server, _) = url.rsplit_once('/').expect("a database URL ends in /NAME");
-    let name = format!("hydrotwin_replicas_{}", new_id());
-    let mut admin = sqlx::AnyConnection::connect(url).await.unwrap();
-    sqlx::raw_sql(sqlx::AssertSqlSafe(format!("CREATE DATABASE {name}")))
-        .execute(&mut admin)
-        .await
-        .unwrap();
-    admin.close().await.unwrap();
-    format!("{server}/{name}")
+/// The core run of the cmm-lift over `duty`.
+fn cmm_lift_run(duty: &DutyCycle) -> RunOutput {
+    core_run("cmm-lift", duty)
 }
 
 /// Uploads in this order; upload `k` is recorded file `k % 2` starting at
@@ -58,8 +34,11 @@ const UPLOAD_ORDER: [usize; 6] = [3, 0, 5, 1, 4, 2];
 const START_S: f64 = 1_767_592_800.0;
 
 async fn two_pools_process_uploads_once(url: &str) {
-    let duties = [duty(&data("cmm-lift-duty-1.csv")), duty(&data("cmm-lift-duty-2.csv"))];
-    let core: Vec<RunOutput> = duties.iter().map(core_run).collect();
+    let duties = [
+        recorded_duty(&data("cmm-lift-duty-1.csv")),
+        recorded_duty(&data("cmm-lift-duty-2.csv")),
+    ];
+    let core: Vec<RunOutput> = duties.iter().map(cmm_lift_run).collect();
 
     let stores = [Store::open(url).await.unwrap(), Store::open(url).await.unwrap()];
     let (stop_tx, stop_rx) = watch::channel(false);
@@ -187,10 +166,8 @@ async fn two_pools_process_uploads_once(url: &str) {
 /// Two pools on one SQLite file (WAL; the fatigue count holds the write lock).
 #[tokio::test(flavor = "multi_thread", worker_threads = 4)]
 async fn two_pools_on_one_sqlite_file_run_each_upload_once_and_count_fatigue_in_time_order() {
-    let dir = std::env::temp_dir().join(format!("hydrotwin-replicas-{}", new_id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    two_pools_process_uploads_once(&format!("sqlite://{}", dir.join("shared.db").display())).await;
-    let _ = std::fs::remove_dir_all(&dir);
+    let dir = TempDir::new("replicas");
+    two_pools_process_uploads_once(&dir.database()).await;
 }
 
 /// Two pools on one PostgreSQL database (`FOR UPDATE SKIP LOCKED` claims, the
@@ -200,7 +177,7 @@ async fn two_pools_on_one_postgres_database_run_each_upload_once_and_count_fatig
     let Some(url) = test_prerequisite::postgres_url("replicas two_pools_on_one_postgres_database") else {
         return;
     };
-    two_pools_process_uploads_once(&fresh_postgres_database(&url).await).await;
+    two_pools_process_uploads_once(&fresh_postgres_database(&url, "replicas").await).await;
 }
 
 /// A worker whose lease is taken away mid-run (here released as another
@@ -214,11 +191,8 @@ async fn two_pools_on_one_postgres_database_run_each_upload_once_and_count_fatig
 /// of the duty cycle).
 #[tokio::test(flavor = "multi_thread", worker_threads = 4)]
 async fn a_lost_lease_stops_the_simulation_and_only_the_new_holder_counts() {
-    let dir = std::env::temp_dir().join(format!("hydrotwin-lease-loss-{}", new_id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let store = Store::open(&format!("sqlite://{}", dir.join("lease.db").display()))
-        .await
-        .unwrap();
+    let dir = TempDir::new("lease-loss");
+    let store = Store::open(&dir.database()).await.unwrap();
     let tenant = store.ensure_tenant("acme").await.unwrap();
     let asset = store
         .create_asset(
@@ -236,7 +210,7 @@ async fn a_lost_lease_stops_the_simulation_and_only_the_new_holder_counts() {
         .await
         .unwrap();
     // the whole 60 s duty cycle
-    let recorded = duty(&data("cmm-lift-duty-60s.csv"));
+    let recorded = recorded_duty(&data("cmm-lift-duty-60s.csv"));
     let (run, _) = store
         .accept_duty_cycle(&NewDutyCycle {
             tenant: &tenant.id,
@@ -283,7 +257,7 @@ async fn a_lost_lease_stops_the_simulation_and_only_the_new_holder_counts() {
     );
     let r = store.run_by_id(&run).await.unwrap().unwrap();
     assert_eq!((r.status, r.attempts), (RunStatus::Done, 2));
-    let core = core_run(&recorded);
+    let core = cmm_lift_run(&recorded);
     let history = store.damage_history(&asset.id).await.unwrap();
     assert_eq!(history.len(), core.hot_spots.len(), "one damage point per hot spot");
     let rows = store.fatigue_rows(&asset.id).await.unwrap();
@@ -296,5 +270,4 @@ async fn a_lost_lease_stops_the_simulation_and_only_the_new_holder_counts() {
         assert_eq!(row.damage, acc.report().unwrap().damage(), "{}", h.name);
     }
     store.close().await;
-    let _ = std::fs::remove_dir_all(&dir);
 }

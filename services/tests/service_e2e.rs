@@ -5,273 +5,40 @@
 //! series must equal `core::twin::run` computed here bit for bit, and the
 //! damage must equal `core::fatigue` counted over the concatenated history.
 
-use std::io::{BufRead, BufReader};
-use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Stdio};
+mod common;
+
+use std::path::Path;
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
+use common::{
+    Serve, Server, TempDir, agent, call, core_run, create_asset, create_key, data, get, get_bytes, login_response,
+    post_csv, recorded_duty, session_cookie, shifted, wait_done,
+};
 use hydrotwin_core::fatigue::{DamageModel, FatigueAccumulator, catalogue};
 use hydrotwin_core::machine::builtin;
-use hydrotwin_core::twin::{self, DriveMode, RunOptions, RunOutput};
+use hydrotwin_core::twin::{self, DriveMode, RunOutput};
 use hydrotwin_service::domain::HYSTERESIS_MPA;
 use hydrotwin_service::telemetry::{DutyCycleFile, read_table};
-use hydrotwin_service::test_prerequisite;
 use serde_json::{Value, json};
 
-const BIN: &str = env!("CARGO_BIN_EXE_hydrotwin");
-
-fn data(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/data").join(name)
+/// The temporary directory of the test `test` of this binary.
+fn temp_dir(test: &str) -> TempDir {
+    TempDir::new(&format!("e2e-{test}"))
 }
 
-/// A temporary directory removed on drop.
-struct TempDir(PathBuf);
+/// Runs `test` on a SQLite file in the temporary directory `label`.
+fn on_sqlite(label: &str, test: impl FnOnce(&str)) {
+    let dir = temp_dir(label);
+    test(&dir.database());
+}
 
-impl TempDir {
-    fn new(test: &str) -> Self {
-        let p = std::env::temp_dir().join(format!("hydrotwin-e2e-{}-{test}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&p);
-        std::fs::create_dir_all(&p).unwrap();
-        TempDir(p)
+/// Runs `test` on a fresh PostgreSQL database (labelled `label`), after a
+/// `SKIPPED` line instead when none is configured.
+fn on_postgres(label: &str, test: impl FnOnce(&str)) {
+    if let Some(db) = common::postgres_database("service_e2e", label) {
+        test(&db);
     }
-    fn database(&self) -> String {
-        format!("sqlite://{}", self.0.join("service.db").display())
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-/// A new, empty database on the PostgreSQL server of
-/// `HYDROTWIN_TEST_POSTGRES_URL` (each test its own, so tests stay
-/// independent); `None` when the variable is unset, after a `SKIPPED` line
-/// on stderr (a failure under `CI`, see `hydrotwin_service::test_prerequisite`).
-fn postgres_database(test: &str) -> Option<String> {
-    let url = test_prerequisite::postgres_url(&format!("service_e2e {test} on PostgreSQL"))?;
-    let (server, _) = url.rsplit_once('/').expect("a database URL ends in /NAME");
-    let name = format!("hydrotwin_e2e_{test}_{}", hydrotwin_service::store::new_id());
-    let runtime = tokio::runtime::Runtime::new().unwrap();
-    runtime.block_on(async {
-        use sqlx::Connection;
-        sqlx::any::install_default_drivers();
-        let mut admin = sqlx::AnyConnection::connect(&url).await.unwrap();
-        sqlx::raw_sql(sqlx::AssertSqlSafe(format!("CREATE DATABASE {name}")))
-            .execute(&mut admin)
-            .await
-            .unwrap();
-        admin.close().await.unwrap();
-    });
-    Some(format!("{server}/{name}"))
-}
-
-/// A running `hydrotwin serve`, killed on drop.
-struct Server {
-    child: Child,
-    base: String,
-}
-
-impl Server {
-    fn start(database: &str, extra: &[&str]) -> Server {
-        Self::start_printing(database, extra, 1).0
-    }
-
-    /// Starts the service and returns the first `lines` lines it prints.
-    fn start_printing(database: &str, extra: &[&str], lines: usize) -> (Server, Vec<String>) {
-        Self::start_with_log(database, extra, lines, Stdio::null())
-    }
-
-    /// Starts the service with its log (stderr) going to `log`.
-    fn start_with_log(database: &str, extra: &[&str], lines: usize, log: Stdio) -> (Server, Vec<String>) {
-        let mut child = Command::new(BIN)
-            .args([
-                "serve",
-                "--addr",
-                "127.0.0.1:0",
-                "--database",
-                database,
-                "--workers",
-                "2",
-            ])
-            .args(extra)
-            .stdout(Stdio::piped())
-            .stderr(log)
-            .spawn()
-            .expect("hydrotwin serve starts");
-        let mut reader = BufReader::new(child.stdout.take().unwrap());
-        let printed: Vec<String> = (0..lines)
-            .map(|_| {
-                let mut line = String::new();
-                reader.read_line(&mut line).unwrap();
-                line.trim().to_string()
-            })
-            .collect();
-        let base = printed[0]
-            .strip_prefix("listening on ")
-            .unwrap_or_else(|| panic!("unexpected first line {:?}", printed[0]))
-            .to_string();
-        (Server { child, base }, printed)
-    }
-
-    fn kill9(mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
-    }
-
-    /// SIGTERM (graceful shutdown), then waits for the process to exit.
-    fn terminate(mut self) -> std::process::ExitStatus {
-        let pid = self.child.id().to_string();
-        let sent = Command::new("kill").args(["-TERM", &pid]).status().unwrap();
-        assert!(sent.success(), "kill -TERM {pid}");
-        self.child.wait().unwrap()
-    }
-}
-
-impl Drop for Server {
-    fn drop(&mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
-    }
-}
-
-fn create_key(database: &str, tenant: &str) -> String {
-    let out = Command::new(BIN)
-        .args(["keys", "create", "--tenant", tenant, "--database", database])
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    String::from_utf8(out.stdout).unwrap().trim().to_string()
-}
-
-fn agent() -> ureq::Agent {
-    ureq::Agent::new_with_config(ureq::config::Config::builder().http_status_as_error(false).build())
-}
-
-/// The `Cookie` header of a new dashboard session opened with `key`
-/// (`/?key=KEY`, whose redirect sets the session cookie).
-fn session_cookie(server: &Server, key: &str) -> String {
-    let response = login_response(server, key, &[]);
-    assert_eq!(response.status().as_u16(), 303, "login with the key");
-    let set = response.headers()["set-cookie"].to_str().unwrap();
-    set.split(';').next().unwrap().to_string()
-}
-
-/// The answer to `/?key=KEY` (not followed), with extra request headers.
-fn login_response(server: &Server, key: &str, headers: &[(&str, &str)]) -> ureq::http::Response<ureq::Body> {
-    let agent = ureq::Agent::new_with_config(
-        ureq::config::Config::builder()
-            .http_status_as_error(false)
-            .max_redirects(0)
-            .build(),
-    );
-    let mut request = agent.get(format!("{}/?key={key}", server.base));
-    for (name, value) in headers {
-        request = request.header(*name, *value);
-    }
-    request.call().unwrap()
-}
-
-/// Status and body (JSON or text) of a request.
-fn call(method: &str, url: &str, key: Option<&str>, body: Option<(&str, Vec<u8>)>, idem: Option<&str>) -> (u16, Value) {
-    let agent = agent();
-    let auth = key.map(|k| format!("Bearer {k}"));
-    let response = match method {
-        "GET" => {
-            let mut r = agent.get(url);
-            if let Some(a) = &auth {
-                r = r.header("Authorization", a);
-            }
-            r.call()
-        }
-        "DELETE" => {
-            let mut r = agent.delete(url);
-            if let Some(a) = &auth {
-                r = r.header("Authorization", a);
-            }
-            r.call()
-        }
-        _ => {
-            let mut r = agent.post(url);
-            if let Some(a) = &auth {
-                r = r.header("Authorization", a);
-            }
-            if let Some(k) = idem {
-                r = r.header("Idempotency-Key", k);
-            }
-            let (content_type, bytes) = body.unwrap_or(("application/json", b"{}".to_vec()));
-            r.header("Content-Type", content_type).send(&bytes[..])
-        }
-    }
-    .unwrap_or_else(|e| panic!("{method} {url}: {e}"));
-    let status = response.status().as_u16();
-    let text = response.into_body().read_to_string().unwrap();
-    (status, serde_json::from_str(&text).unwrap_or(Value::String(text)))
-}
-
-fn get(server: &Server, path: &str, key: &str) -> (u16, Value) {
-    call("GET", &format!("{}{path}", server.base), Some(key), None, None)
-}
-
-fn post_json(server: &Server, path: &str, key: &str, body: Value) -> (u16, Value) {
-    let bytes = serde_json::to_vec(&body).unwrap();
-    call(
-        "POST",
-        &format!("{}{path}", server.base),
-        Some(key),
-        Some(("application/json", bytes)),
-        None,
-    )
-}
-
-fn post_csv(server: &Server, path: &str, key: &str, file: &Path, idem: Option<&str>) -> (u16, Value) {
-    let bytes = std::fs::read(file).unwrap();
-    call(
-        "POST",
-        &format!("{}{path}", server.base),
-        Some(key),
-        Some(("text/csv", bytes)),
-        idem,
-    )
-}
-
-fn create_asset(server: &Server, key: &str, machine: &str) -> String {
-    let (status, asset) = post_json(
-        server,
-        "/api/v1/assets",
-        key,
-        json!({"machine": machine, "serial": "SN-001", "commissioned": "2025-03-01", "hours_per_day": 10.0}),
-    );
-    assert_eq!(status, 201, "{asset}");
-    asset["id"].as_str().unwrap().to_string()
-}
-
-/// Polls a run until it is done (or fails the test when it fails or times out).
-fn wait_done(server: &Server, key: &str, run: &str) -> Value {
-    let start = Instant::now();
-    loop {
-        let (status, view) = get(server, &format!("/api/v1/runs/{run}"), key);
-        assert_eq!(status, 200, "{view}");
-        match view["status"].as_str().unwrap() {
-            "done" => return view,
-            "failed" => panic!("run {run} failed: {view}"),
-            _ => {}
-        }
-        assert!(
-            start.elapsed() < Duration::from_secs(120),
-            "run {run} did not finish: {view}"
-        );
-        std::thread::sleep(Duration::from_millis(100));
-    }
-}
-
-/// The core run of a recorded duty cycle, computed in this process.
-fn core_run(machine: &str, file: &Path) -> RunOutput {
-    let mut m = builtin::find(machine).unwrap().build().unwrap();
-    let table = read_table(std::fs::File::open(file).unwrap(), "recorded").unwrap();
-    let duty = DutyCycleFile::from_table(table).unwrap();
-    twin::run(&mut m, Some(&duty.duty), &RunOptions::default(), &mut |_| {}).unwrap()
 }
 
 fn floats(v: &Value) -> Vec<f64> {
@@ -285,16 +52,13 @@ fn floats(v: &Value) -> Vec<f64> {
 /// out-of-order arrival recounted); another tenant's key gets 404 everywhere.
 #[test]
 fn cmm_lift_duty_cycles_replayed_match_core_and_tenants_are_isolated() {
-    let dir = TempDir::new("replay");
-    replay_matches_core_and_isolates_tenants(&dir.database());
+    on_sqlite("replay", replay_matches_core_and_isolates_tenants);
 }
 
 /// The replay test on PostgreSQL.
 #[test]
 fn cmm_lift_duty_cycles_replayed_match_core_and_tenants_are_isolated_on_postgres() {
-    if let Some(db) = postgres_database("replay") {
-        replay_matches_core_and_isolates_tenants(&db);
-    }
+    on_postgres("replay", replay_matches_core_and_isolates_tenants);
 }
 
 fn replay_matches_core_and_isolates_tenants(db: &str) {
@@ -323,7 +87,7 @@ fn replay_matches_core_and_isolates_tenants(db: &str) {
     let view = wait_done(&server, &key, &first_run);
     assert_eq!(view["summary"]["drive_modes"][0][0], "valve_command");
 
-    let core: Vec<RunOutput> = files.iter().map(|f| core_run("cmm-lift", f)).collect();
+    let core: Vec<RunOutput> = files.iter().map(|f| core_run("cmm-lift", &recorded_duty(f))).collect();
     assert!(!core[0].hot_spots.is_empty());
     for (run, out) in [(&first_run, &core[0]), (&second_run, &core[1])] {
         for h in &out.hot_spots {
@@ -405,16 +169,13 @@ fn replay_matches_core_and_isolates_tenants(db: &str) {
 /// and JSON errors (401, 404 fallback, 413 body limit, 422 validation).
 #[test]
 fn machines_errors_and_limits() {
-    let dir = TempDir::new("errors");
-    machines_errors_and_limits_on(&dir.database());
+    on_sqlite("errors", machines_errors_and_limits_on);
 }
 
 /// Machines, errors and limits on PostgreSQL.
 #[test]
 fn machines_errors_and_limits_on_postgres() {
-    if let Some(db) = postgres_database("errors") {
-        machines_errors_and_limits_on(&db);
-    }
+    on_postgres("errors", machines_errors_and_limits_on);
 }
 
 fn machines_errors_and_limits_on(db: &str) {
@@ -499,16 +260,13 @@ fn machines_errors_and_limits_on(db: &str) {
 /// counted into the asset exactly once.
 #[test]
 fn killed_service_resumes_its_runs_exactly_once() {
-    let dir = TempDir::new("restart");
-    killed_service_resumes_on(&dir.database());
+    on_sqlite("restart", killed_service_resumes_on);
 }
 
 /// The restart test on PostgreSQL.
 #[test]
 fn killed_service_resumes_its_runs_exactly_once_on_postgres() {
-    if let Some(db) = postgres_database("restart") {
-        killed_service_resumes_on(&db);
-    }
+    on_postgres("restart", killed_service_resumes_on);
 }
 
 fn killed_service_resumes_on(db: &str) {
@@ -593,16 +351,13 @@ fn post_until_running(server: &Server, key: &str, asset: &str, csv: Vec<u8>) -> 
 /// `FatigueAccumulator` over the core's stress series of the duty cycle.
 #[test]
 fn killed_mid_run_completes_exactly_once() {
-    let dir = TempDir::new("midrun");
-    killed_mid_run_completes_exactly_once_on(&dir.database());
+    on_sqlite("midrun", killed_mid_run_completes_exactly_once_on);
 }
 
 /// The mid-run kill on PostgreSQL.
 #[test]
 fn killed_mid_run_completes_exactly_once_on_postgres() {
-    if let Some(db) = postgres_database("midrun") {
-        killed_mid_run_completes_exactly_once_on(&db);
-    }
+    on_postgres("midrun", killed_mid_run_completes_exactly_once_on);
 }
 
 fn killed_mid_run_completes_exactly_once_on(db: &str) {
@@ -630,9 +385,8 @@ fn killed_mid_run_completes_exactly_once_on(db: &str) {
     assert_eq!(view["attempts"].as_i64(), Some(2), "{view}");
     let (_, life) = get(&server, &format!("/api/v1/assets/{asset}/life"), &key);
     let history = life["history"].as_array().unwrap();
-    let mut m = builtin::find("cmm-lift").unwrap().build().unwrap();
     let duty = DutyCycleFile::from_table(read_table(&csv[..], "recorded").unwrap()).unwrap();
-    let core = twin::run(&mut m, Some(&duty.duty), &RunOptions::default(), &mut |_| {}).unwrap();
+    let core = core_run("cmm-lift", &duty.duty);
     assert_eq!(
         history.len(),
         core.hot_spots.len(),
@@ -666,12 +420,11 @@ fn killed_mid_run_completes_exactly_once_on(db: &str) {
 /// success; a restart runs it to done, counted once.
 #[test]
 fn graceful_shutdown_stops_the_run_in_flight_and_queues_it_again() {
-    let dir = TempDir::new("sigterm");
+    let dir = temp_dir("sigterm");
     let db = dir.database();
     let key = create_key(&db, "acme");
-    let log_path = dir.0.join("serve.log");
-    let log = std::fs::File::create(&log_path).unwrap();
-    let (server, _) = Server::start_with_log(&db, &[], 1, Stdio::from(log));
+    let log_path = dir.join("serve.log");
+    let server = Serve::on(&db).args(&["--workers", "2"]).log_to(&log_path).start();
     let asset = create_asset(&server, &key, "cmm-lift");
     let csv = std::fs::read(data("cmm-lift-duty-60s.csv")).unwrap();
     let run = post_until_running(&server, &key, &asset, csv);
@@ -718,15 +471,15 @@ fn graceful_shutdown_stops_the_run_in_flight_and_queues_it_again() {
 /// already dropped its end after two lines.
 #[test]
 fn a_closed_stdout_does_not_stop_the_service() {
-    let dir = TempDir::new("closed-stdout");
+    let dir = temp_dir("closed-stdout");
     let port = std::net::TcpListener::bind("127.0.0.1:0")
         .unwrap()
         .local_addr()
         .unwrap()
         .port();
     let addr = format!("127.0.0.1:{port}");
-    let log_path = dir.0.join("serve.log");
-    let mut child = Command::new(BIN)
+    let log_path = dir.join("serve.log");
+    let mut child = Command::new(common::BIN)
         .args([
             "serve",
             "--demo",
@@ -742,10 +495,7 @@ fn a_closed_stdout_does_not_stop_the_service() {
         .spawn()
         .expect("hydrotwin serve starts");
     drop(child.stdout.take());
-    let server = Server {
-        child,
-        base: format!("http://{addr}"),
-    };
+    let server = Server::of(child, format!("http://{addr}"));
     let started = Instant::now();
     let healthy = loop {
         let up = agent()
@@ -769,14 +519,7 @@ fn a_closed_stdout_does_not_stop_the_service() {
 
 /// A recorded duty cycle with its epoch time column `t` moved by `offset_s`.
 fn shifted_csv(file: &Path, offset_s: f64) -> Vec<u8> {
-    let text = std::fs::read_to_string(file).unwrap();
-    let mut lines = text.lines();
-    let mut out = format!("{}\n", lines.next().unwrap());
-    for line in lines {
-        let (t, rest) = line.split_once(',').unwrap();
-        out.push_str(&format!("{:.2},{rest}\n", t.parse::<f64>().unwrap() + offset_s));
-    }
-    out.into_bytes()
+    shifted(&std::fs::read(file).unwrap(), offset_s)
 }
 
 /// Two real server processes on one database, uploads alternating between
@@ -787,16 +530,13 @@ fn shifted_csv(file: &Path, offset_s: f64) -> Vec<u8> {
 /// concatenated in time order, exactly.
 #[test]
 fn two_servers_on_one_sqlite_file_run_each_upload_once() {
-    let dir = TempDir::new("twoservers");
-    two_servers_run_each_upload_once(&dir.database());
+    on_sqlite("twoservers", two_servers_run_each_upload_once);
 }
 
 /// Two server processes on one PostgreSQL database.
 #[test]
 fn two_servers_on_one_postgres_database_run_each_upload_once() {
-    if let Some(db) = postgres_database("twoservers") {
-        two_servers_run_each_upload_once(&db);
-    }
+    on_postgres("twoservers", two_servers_run_each_upload_once);
 }
 
 fn two_servers_run_each_upload_once(db: &str) {
@@ -822,7 +562,7 @@ fn two_servers_run_each_upload_once(db: &str) {
         let view = wait_done(&servers[k % 2], &key, run);
         assert_eq!(view["attempts"].as_i64(), Some(1), "{view}");
     }
-    let core: Vec<RunOutput> = files.iter().map(|f| core_run("cmm-lift", f)).collect();
+    let core: Vec<RunOutput> = files.iter().map(|f| core_run("cmm-lift", &recorded_duty(f))).collect();
     let (status, life) = get(&servers[1], &format!("/api/v1/assets/{asset}/life"), &key);
     assert_eq!(status, 200, "{life}");
     let history = life["history"].as_array().unwrap();
@@ -854,24 +594,6 @@ fn two_servers_run_each_upload_once(db: &str) {
     }
 }
 
-/// GET of raw bytes: status, content type and body.
-fn get_bytes(url: &str, key: &str) -> (u16, String, Vec<u8>) {
-    let response = agent()
-        .get(url)
-        .header("Authorization", &format!("Bearer {key}"))
-        .call()
-        .unwrap_or_else(|e| panic!("GET {url}: {e}"));
-    let status = response.status().as_u16();
-    let content_type = response
-        .headers()
-        .get("content-type")
-        .and_then(|v| v.to_str().ok())
-        .unwrap_or_default()
-        .to_string();
-    let bytes = response.into_body().read_to_vec().unwrap();
-    (status, content_type, bytes)
-}
-
 /// A finished cmm-lift run (tests/data/cmm-lift-duty-1.csv): its recording
 /// downloads as application/octet-stream and decodes with Rerun's decoder
 /// (`recording::read_summary`) with the structure and every hot spot's stress
@@ -881,7 +603,7 @@ fn get_bytes(url: &str, key: &str) -> (u16, String, Vec<u8>) {
 /// the dashboard, whose download is the same bytes; the OpenAPI document lists both.
 #[test]
 fn recording_downloads_and_sensor_series_match_the_fit() {
-    let dir = TempDir::new("recording");
+    let dir = temp_dir("recording");
     let db = dir.database();
     let key = create_key(&db, "acme");
     let other = create_key(&db, "globex");
@@ -990,7 +712,7 @@ fn recording_downloads_and_sensor_series_match_the_fit() {
 /// has no recording: 404 with the JSON error `not_available`.
 #[test]
 fn recording_of_a_queued_run_is_not_available() {
-    let dir = TempDir::new("queued-recording");
+    let dir = temp_dir("queued-recording");
     let db = dir.database();
     let key = create_key(&db, "acme");
     let server = Server::start(&db, &["--api-only"]);
@@ -1021,7 +743,7 @@ const DEMO_MACHINES: &[&str] = &["cmm-lift", "hooklift", "hooklift-reduced", "fo
 /// key's session cookie and lists every demo asset.
 #[test]
 fn serve_demo_prints_its_key_and_finishes_the_demo_runs() {
-    let dir = TempDir::new("demo");
+    let dir = temp_dir("demo");
     let (server, printed) = Server::start_printing(&dir.database(), &["--demo"], 4);
     assert!(server.base.starts_with("http://127.0.0.1:"), "{printed:?}");
     let key = printed[1]
@@ -1155,7 +877,7 @@ fn recorded_machine_duty_cycles_replayed_match_core() {
     use hydrotwin_core::fatigue::{Cycle, RainflowCounter, UsageLog, UsagePeriod, remaining_life};
     use hydrotwin_service::domain::LIFE_WINDOW_HOURS;
 
-    let dir = TempDir::new("machines");
+    let dir = temp_dir("machines");
     let db = dir.database();
     let key = create_key(&db, "acme");
     let server = Server::start(&db, &["--max-body-bytes", "1000000"]);
@@ -1177,16 +899,13 @@ fn recorded_machine_duty_cycles_replayed_match_core() {
         .collect();
     let cores: Vec<RunOutput> = REPLAYS
         .iter()
-        .map(|replay| core_run(replay.machine, &data(replay.duty_cycle)))
+        .map(|replay| core_run(replay.machine, &recorded_duty(&data(replay.duty_cycle))))
         .collect();
     for ((replay, (asset, run)), core) in REPLAYS.iter().zip(&uploads).zip(cores) {
         let (m, file) = (replay.machine, data(replay.duty_cycle));
         let view = wait_done(&server, &key, run);
         assert!(!core.hot_spots.is_empty(), "{m} has hot spots");
-        let duty = {
-            let table = read_table(std::fs::File::open(&file).unwrap(), "recorded").unwrap();
-            DutyCycleFile::from_table(table).unwrap().duty
-        };
+        let duty = recorded_duty(&file);
 
         let summary = &view["summary"];
         // the recorded channels drive their valves, the other inputs (the
@@ -1305,7 +1024,7 @@ fn small_csv(last: u32) -> Vec<u8> {
 /// body or on another asset is a 422 that stores nothing.
 #[test]
 fn idempotency_key_is_bound_to_asset_and_body() {
-    let dir = TempDir::new("idempotency");
+    let dir = temp_dir("idempotency");
     let db = dir.database();
     let key = create_key(&db, "acme");
     let server = Server::start(&db, &[]);
@@ -1354,7 +1073,7 @@ fn idempotency_key_is_bound_to_asset_and_body() {
 /// is small, quotes an excerpt and still names line and column.
 #[test]
 fn errors_quote_an_excerpt_of_huge_bad_input() {
-    let dir = TempDir::new("excerpt");
+    let dir = temp_dir("excerpt");
     let db = dir.database();
     let key = create_key(&db, "acme");
     let server = Server::start(&db, &["--max-body-bytes", "8000000"]);
@@ -1382,7 +1101,7 @@ fn errors_quote_an_excerpt_of_huge_bad_input() {
 /// `BEARER KEY` authenticate; another scheme does not.
 #[test]
 fn bearer_scheme_is_case_insensitive() {
-    let dir = TempDir::new("bearer");
+    let dir = temp_dir("bearer");
     let db = dir.database();
     let key = create_key(&db, "acme");
     let server = Server::start(&db, &[]);
@@ -1455,7 +1174,7 @@ fn large_machine(n: usize) -> Vec<u8> {
 fn healthz_and_reads_stay_fast_during_large_uploads_and_a_machine_build() {
     use std::sync::Arc;
     use std::sync::atomic::{AtomicBool, Ordering};
-    let dir = TempDir::new("runtime-free");
+    let dir = temp_dir("runtime-free");
     let db = dir.database();
     let key = create_key(&db, "acme");
     let server = Server::start(&db, &["--api-only"]);
@@ -1531,12 +1250,12 @@ fn healthz_and_reads_stay_fast_during_large_uploads_and_a_machine_build() {
 /// API and for the dashboard sessions opened with it.
 #[test]
 fn keys_are_listed_and_revoked() {
-    let dir = TempDir::new("keys");
+    let dir = temp_dir("keys");
     let db = dir.database();
     let key = create_key(&db, "acme");
     let other = create_key(&db, "globex");
     let admin = {
-        let out = Command::new(BIN)
+        let out = Command::new(common::BIN)
             .args(["keys", "create", "--tenant", "acme", "--admin", "--database", &db])
             .output()
             .unwrap();
@@ -1544,7 +1263,7 @@ fn keys_are_listed_and_revoked() {
         String::from_utf8(out.stdout).unwrap().trim().to_string()
     };
     let keys = |args: &[&str]| {
-        let out = Command::new(BIN)
+        let out = Command::new(common::BIN)
             .arg("keys")
             .args(args)
             .args(["--database", &db])
@@ -1646,26 +1365,15 @@ fn keys_are_listed_and_revoked() {
 /// level; its cookie is a session token, `Secure` with an https public URL.
 #[test]
 fn the_login_key_never_reaches_the_log_and_the_cookie_holds_a_session() {
-    let dir = TempDir::new("login-log");
+    let dir = temp_dir("login-log");
     let db = dir.database();
     let key = create_key(&db, "acme");
-    let log_path = dir.0.join("service.log");
-    let mut child = Command::new(BIN)
-        .args(["serve", "--addr", "127.0.0.1:0", "--database", &db, "--workers", "0"])
-        .args(["--public-url", "https://twin.example.com"])
+    let log_path = dir.join("service.log");
+    let server = Serve::on(&db)
+        .args(&["--workers", "0", "--public-url", "https://twin.example.com"])
         .env("RUST_LOG", "trace")
-        .stdout(Stdio::piped())
-        .stderr(std::fs::File::create(&log_path).unwrap())
-        .spawn()
-        .unwrap();
-    let mut line = String::new();
-    BufReader::new(child.stdout.take().unwrap())
-        .read_line(&mut line)
-        .unwrap();
-    let server = Server {
-        child,
-        base: line.trim().strip_prefix("listening on ").unwrap().to_string(),
-    };
+        .log_to(&log_path)
+        .start();
     for login in [format!("key={key}"), format!("k%65y={key}&x=1")] {
         let response = agent()
             .get(format!("{}/assets/a1?{login}", server.base))
@@ -1697,7 +1405,7 @@ fn the_login_key_never_reaches_the_log_and_the_cookie_holds_a_session() {
 /// gets 429 with `Retry-After`, even with a valid key, for the rest of the minute.
 #[test]
 fn failed_authentications_are_limited() {
-    let dir = TempDir::new("auth-limit");
+    let dir = temp_dir("auth-limit");
     let db = dir.database();
     let key = create_key(&db, "acme");
     let server = Server::start(&db, &["--max-auth-failures-per-minute", "3"]);
