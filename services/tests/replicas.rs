@@ -63,18 +63,7 @@ async fn two_pools_process_uploads_once(url: &str) {
 
     let tenant = stores[0].ensure_tenant("acme").await.unwrap();
     let asset = stores[0]
-        .create_asset(
-            &tenant.id,
-            &NewAsset {
-                machine: "cmm-lift".into(),
-                serial: "SN-1".into(),
-                commissioned: "2026-01-01".into(),
-                prior_damage: 0.0,
-                allowed_damage: 1.0,
-                hours_per_day: 8.0,
-                recording_method: None,
-            },
-        )
+        .create_asset(&tenant.id, &NewAsset::new("cmm-lift", "SN-1", "2026-01-01"))
         .await
         .unwrap();
     let mut runs = vec![String::new(); UPLOAD_ORDER.len()];
@@ -195,18 +184,7 @@ async fn a_lost_lease_stops_the_simulation_and_only_the_new_holder_counts() {
     let store = Store::open(&dir.database()).await.unwrap();
     let tenant = store.ensure_tenant("acme").await.unwrap();
     let asset = store
-        .create_asset(
-            &tenant.id,
-            &NewAsset {
-                machine: "cmm-lift".into(),
-                serial: "SN-1".into(),
-                commissioned: "2026-01-01".into(),
-                prior_damage: 0.0,
-                allowed_damage: 1.0,
-                hours_per_day: 8.0,
-                recording_method: None,
-            },
-        )
+        .create_asset(&tenant.id, &NewAsset::new("cmm-lift", "SN-1", "2026-01-01"))
         .await
         .unwrap();
     // the whole 60 s duty cycle

@@ -27,6 +27,24 @@ fn temp_dir(test: &str) -> TempDir {
     TempDir::new(&format!("e2e-{test}"))
 }
 
+/// Two tests of `body(database)`: the first on a SQLite file in a temporary
+/// directory, the second on a fresh PostgreSQL database (`label` names both).
+macro_rules! on_sqlite_and_postgres {
+    ($label:literal => $body:ident; $(#[$sqlite_doc:meta])* $sqlite:ident, $(#[$postgres_doc:meta])* $postgres:ident) => {
+        $(#[$sqlite_doc])*
+        #[test]
+        fn $sqlite() {
+            on_sqlite($label, $body);
+        }
+
+        $(#[$postgres_doc])*
+        #[test]
+        fn $postgres() {
+            on_postgres($label, $body);
+        }
+    };
+}
+
 /// Runs `test` on a SQLite file in the temporary directory `label`.
 fn on_sqlite(label: &str, test: impl FnOnce(&str)) {
     let dir = temp_dir(label);
@@ -45,20 +63,16 @@ fn floats(v: &Value) -> Vec<f64> {
     v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
 }
 
-/// Two recorded cmm-lift duty cycles (tests/data), uploaded later one first:
-/// every stored hot-spot series equals the core's bit for bit; the asset's
-/// damage per hot spot equals one `FatigueAccumulator` over the two series
-/// concatenated in time order, exactly (the residue is carried and the
-/// out-of-order arrival recounted); another tenant's key gets 404 everywhere.
-#[test]
-fn cmm_lift_duty_cycles_replayed_match_core_and_tenants_are_isolated() {
-    on_sqlite("replay", replay_matches_core_and_isolates_tenants);
-}
-
-/// The replay test on PostgreSQL.
-#[test]
-fn cmm_lift_duty_cycles_replayed_match_core_and_tenants_are_isolated_on_postgres() {
-    on_postgres("replay", replay_matches_core_and_isolates_tenants);
+on_sqlite_and_postgres! {
+    "replay" => replay_matches_core_and_isolates_tenants;
+    /// Two recorded cmm-lift duty cycles (tests/data), uploaded later one first:
+    /// every stored hot-spot series equals the core's bit for bit; the asset's
+    /// damage per hot spot equals one `FatigueAccumulator` over the two series
+    /// concatenated in time order, exactly (the residue is carried and the
+    /// out-of-order arrival recounted); another tenant's key gets 404 everywhere.
+    cmm_lift_duty_cycles_replayed_match_core_and_tenants_are_isolated,
+    /// The replay test on PostgreSQL.
+    cmm_lift_duty_cycles_replayed_match_core_and_tenants_are_isolated_on_postgres
 }
 
 fn replay_matches_core_and_isolates_tenants(db: &str) {
@@ -165,17 +179,13 @@ fn replay_matches_core_and_isolates_tenants(db: &str) {
     assert_eq!(list, json!([]));
 }
 
-/// An uploaded machine is the uploader's only; bad input gets named faults
-/// and JSON errors (401, 404 fallback, 413 body limit, 422 validation).
-#[test]
-fn machines_errors_and_limits() {
-    on_sqlite("errors", machines_errors_and_limits_on);
-}
-
-/// Machines, errors and limits on PostgreSQL.
-#[test]
-fn machines_errors_and_limits_on_postgres() {
-    on_postgres("errors", machines_errors_and_limits_on);
+on_sqlite_and_postgres! {
+    "errors" => machines_errors_and_limits_on;
+    /// An uploaded machine is the uploader's only; bad input gets named faults
+    /// and JSON errors (401, 404 fallback, 413 body limit, 422 validation).
+    machines_errors_and_limits,
+    /// Machines, errors and limits on PostgreSQL.
+    machines_errors_and_limits_on_postgres
 }
 
 fn machines_errors_and_limits_on(db: &str) {
@@ -255,18 +265,14 @@ fn machines_errors_and_limits_on(db: &str) {
     );
 }
 
-/// kill -9 of the API process with its run queued, and a worker that died
-/// after claiming it (status `running`): after a restart the run is done,
-/// counted into the asset exactly once.
-#[test]
-fn killed_service_resumes_its_runs_exactly_once() {
-    on_sqlite("restart", killed_service_resumes_on);
-}
-
-/// The restart test on PostgreSQL.
-#[test]
-fn killed_service_resumes_its_runs_exactly_once_on_postgres() {
-    on_postgres("restart", killed_service_resumes_on);
+on_sqlite_and_postgres! {
+    "restart" => killed_service_resumes_on;
+    /// kill -9 of the API process with its run queued, and a worker that died
+    /// after claiming it (status `running`): after a restart the run is done,
+    /// counted into the asset exactly once.
+    killed_service_resumes_its_runs_exactly_once,
+    /// The restart test on PostgreSQL.
+    killed_service_resumes_its_runs_exactly_once_on_postgres
 }
 
 fn killed_service_resumes_on(db: &str) {
@@ -340,24 +346,20 @@ fn post_until_running(server: &Server, key: &str, asset: &str, csv: Vec<u8>) -> 
     }
 }
 
-/// kill -9 of the server while it simulates a run (20 s of the 60 s cmm-lift
-/// duty cycle; status `running`,
-/// progress reported, its lease held by the dead process): a restarted server
-/// queues it again once the 1 s lease has expired and runs it to the end
-/// (when the 20 s take longer than 1 s to simulate, the lease holds only by
-/// renewal);
-/// the run is done after two attempts and counted into the asset exactly
-/// once: one damage point per hot spot, the damage equal to one
-/// `FatigueAccumulator` over the core's stress series of the duty cycle.
-#[test]
-fn killed_mid_run_completes_exactly_once() {
-    on_sqlite("midrun", killed_mid_run_completes_exactly_once_on);
-}
-
-/// The mid-run kill on PostgreSQL.
-#[test]
-fn killed_mid_run_completes_exactly_once_on_postgres() {
-    on_postgres("midrun", killed_mid_run_completes_exactly_once_on);
+on_sqlite_and_postgres! {
+    "midrun" => killed_mid_run_completes_exactly_once_on;
+    /// kill -9 of the server while it simulates a run (20 s of the 60 s cmm-lift
+    /// duty cycle; status `running`,
+    /// progress reported, its lease held by the dead process): a restarted server
+    /// queues it again once the 1 s lease has expired and runs it to the end
+    /// (when the 20 s take longer than 1 s to simulate, the lease holds only by
+    /// renewal);
+    /// the run is done after two attempts and counted into the asset exactly
+    /// once: one damage point per hot spot, the damage equal to one
+    /// `FatigueAccumulator` over the core's stress series of the duty cycle.
+    killed_mid_run_completes_exactly_once,
+    /// The mid-run kill on PostgreSQL.
+    killed_mid_run_completes_exactly_once_on_postgres
 }
 
 fn killed_mid_run_completes_exactly_once_on(db: &str) {
@@ -522,21 +524,17 @@ fn shifted_csv(file: &Path, offset_s: f64) -> Vec<u8> {
     shifted(&std::fs::read(file).unwrap(), offset_s)
 }
 
-/// Two real server processes on one database, uploads alternating between
-/// them and arriving out of time order (upload `k` is recorded file `k % 2`
-/// moved by `k` hours; order 3, 0, 5, 1, 4, 2): every run is done after one
-/// attempt, each run has one damage point per hot spot, and each hot spot's
-/// damage equals one `FatigueAccumulator` over the six core stress series
-/// concatenated in time order, exactly.
-#[test]
-fn two_servers_on_one_sqlite_file_run_each_upload_once() {
-    on_sqlite("twoservers", two_servers_run_each_upload_once);
-}
-
-/// Two server processes on one PostgreSQL database.
-#[test]
-fn two_servers_on_one_postgres_database_run_each_upload_once() {
-    on_postgres("twoservers", two_servers_run_each_upload_once);
+on_sqlite_and_postgres! {
+    "twoservers" => two_servers_run_each_upload_once;
+    /// Two real server processes on one database, uploads alternating between
+    /// them and arriving out of time order (upload `k` is recorded file `k % 2`
+    /// moved by `k` hours; order 3, 0, 5, 1, 4, 2): every run is done after one
+    /// attempt, each run has one damage point per hot spot, and each hot spot's
+    /// damage equals one `FatigueAccumulator` over the six core stress series
+    /// concatenated in time order, exactly.
+    two_servers_on_one_sqlite_file_run_each_upload_once,
+    /// Two server processes on one PostgreSQL database.
+    two_servers_on_one_postgres_database_run_each_upload_once
 }
 
 fn two_servers_run_each_upload_once(db: &str) {

@@ -20,13 +20,8 @@ async fn thresholds_alerts_webhook_and_metrics() {
         .create_asset(
             &tenant.id,
             &NewAsset {
-                machine: "cmm-lift".into(),
-                serial: "SN-3".into(),
-                commissioned: "2025-01-15".into(),
-                prior_damage: 0.0,
                 allowed_damage: 1e-5,
-                hours_per_day: 8.0,
-                recording_method: None,
+                ..NewAsset::new("cmm-lift", "SN-3", "2025-01-15")
             },
         )
         .await

@@ -140,13 +140,8 @@ async fn report(
         .create_asset(
             &tenant.id,
             &NewAsset {
-                machine: "cmm-lift".into(),
-                serial: "SN-1".into(),
-                commissioned: "2025-01-15".into(),
-                prior_damage: 0.0,
-                allowed_damage: 1.0,
-                hours_per_day: 8.0,
                 recording_method: recording_method.map(String::from),
+                ..NewAsset::new("cmm-lift", "SN-1", "2025-01-15")
             },
         )
         .await

@@ -20,18 +20,7 @@ async fn the_wall_time_limit_bounds_the_stores_part_of_a_run() {
         .unwrap();
     let tenant = store.ensure_tenant("acme").await.unwrap();
     let asset = store
-        .create_asset(
-            &tenant.id,
-            &NewAsset {
-                machine: "cmm-lift".into(),
-                serial: "SN-1".into(),
-                commissioned: "2025-03-01".into(),
-                prior_damage: 0.0,
-                allowed_damage: 1.0,
-                hours_per_day: 8.0,
-                recording_method: None,
-            },
-        )
+        .create_asset(&tenant.id, &NewAsset::new("cmm-lift", "SN-1", "2025-03-01"))
         .await
         .unwrap();
     let csv = std::fs::read(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/data/cmm-lift-duty-1.csv"))

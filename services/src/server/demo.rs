@@ -42,15 +42,7 @@ pub async fn seed_demo(state: &AppState) -> Result<String, StoreError> {
             .store
             .create_asset(
                 &tenant.id,
-                &NewAsset {
-                    machine: b.name.to_string(),
-                    serial: format!("DEMO-{:03}", k + 1),
-                    commissioned: "2024-06-01".into(),
-                    prior_damage: 0.0,
-                    allowed_damage: 1.0,
-                    hours_per_day: 8.0,
-                    recording_method: None,
-                },
+                &NewAsset::new(b.name, &format!("DEMO-{:03}", k + 1), "2024-06-01"),
             )
             .await?;
         let Some(text) = resolve_machine(&state.store, &tenant.id, b.name).await? else {

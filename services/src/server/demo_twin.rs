@@ -22,18 +22,7 @@ pub const SERIAL: &str = "DEMO-AIR";
 pub async fn seed_aerated_twin(state: &crate::server::AppState, tenant: &Tenant) -> Result<(), StoreError> {
     let asset = state
         .store
-        .create_asset(
-            &tenant.id,
-            &NewAsset {
-                machine: "cmm-lift".into(),
-                serial: SERIAL.into(),
-                commissioned: "2025-11-03".into(),
-                prior_damage: 0.0,
-                allowed_damage: 1.0,
-                hours_per_day: 8.0,
-                recording_method: None,
-            },
-        )
+        .create_asset(&tenant.id, &NewAsset::new("cmm-lift", SERIAL, "2025-11-03"))
         .await?;
     follow_machine_file(&state.store, &tenant.id, &asset)
         .await

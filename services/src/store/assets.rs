@@ -46,6 +46,24 @@ fn eight() -> f64 {
     8.0
 }
 
+impl NewAsset {
+    /// An asset of `machine` with the defaults a client gets when it gives
+    /// only machine, serial and commissioning date: no prior damage, an
+    /// allowed Miner sum of 1, 8 operating hours a day, the recording method
+    /// chosen by the telemetry's coverage.
+    pub fn new(machine: &str, serial: &str, commissioned: &str) -> Self {
+        NewAsset {
+            machine: machine.to_string(),
+            serial: serial.to_string(),
+            commissioned: commissioned.to_string(),
+            prior_damage: 0.0,
+            allowed_damage: one(),
+            hours_per_day: eight(),
+            recording_method: None,
+        }
+    }
+}
+
 /// A stored asset.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 pub struct Asset {

@@ -93,18 +93,7 @@ pub(super) fn duty() -> DutyCycle {
 
 pub(super) async fn asset(store: &Store, tenant: &str) -> Asset {
     store
-        .create_asset(
-            tenant,
-            &NewAsset {
-                machine: "cmm-lift".into(),
-                serial: "SN-1".into(),
-                commissioned: "2024-01-01".into(),
-                prior_damage: 0.0,
-                allowed_damage: 1.0,
-                hours_per_day: 8.0,
-                recording_method: None,
-            },
-        )
+        .create_asset(tenant, &NewAsset::new("cmm-lift", "SN-1", "2024-01-01"))
         .await
         .unwrap()
 }

@@ -55,13 +55,10 @@ async fn store_data_shows_the_stored_cmm_lift_run_to_its_tenant_only() {
         .create_asset(
             &tenant.id,
             &NewAsset {
-                machine: "cmm-lift".into(),
-                serial: "CMM-7".into(),
-                commissioned: "2025-01-15".into(),
                 prior_damage: 0.01,
                 allowed_damage: 0.5,
                 hours_per_day: 6.0,
-                recording_method: None,
+                ..NewAsset::new("cmm-lift", "CMM-7", "2025-01-15")
             },
         )
         .await
