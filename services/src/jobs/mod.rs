@@ -1,9 +1,10 @@
-//! Jobs: every accepted duty cycle is a persisted run; a worker pool bounded
-//! by the CPU count claims queued runs and simulates them on blocking
-//! threads; fatigue per asset and hot spot is carried across duty cycles in
-//! time order.
+//! Jobs: every accepted duty cycle is a persisted run, every calibration
+//! asked for a persisted calibration job; a worker pool bounded by the CPU
+//! count claims queued jobs and runs them on blocking threads; fatigue per
+//! asset and hot spot is carried across duty cycles in time order.
 
 mod accept;
+mod calibration;
 mod execute;
 mod fatigue;
 mod job_lease;
@@ -17,6 +18,7 @@ mod tests_wall_time;
 mod worker;
 
 pub use accept::accept_upload;
+pub use calibration::{CalibrationOutcome, execute_calibration};
 pub use execute::{RunLimits, RunOutcome, execute_run};
 pub use fatigue::{CountError, Finished, count_and_finish, count_run_into_asset, recount_asset_in};
 pub use job_lease::{Progress, keep_lease, report_progress};

@@ -12,9 +12,9 @@ use std::time::{Duration, Instant};
 use hydrotwin_core::twin::CancelFlag;
 use tokio::sync::{Notify, Semaphore, watch};
 
+use super::calibration::{CalibrationOutcome, execute_calibration};
 use super::execute::{RunLimits, RunOutcome, execute_run};
 use crate::store::{JobTable, Lease, Store, StoreError};
-use crate::twin::{CalibrationOutcome, execute_calibration};
 
 /// Counters the service exports at /metrics.
 #[derive(Debug, Default)]

@@ -19,7 +19,7 @@ pub const SERIAL: &str = "DEMO-AIR";
 
 /// Creates the asset, its policy (both duty cycles, bulk modulus and the
 /// p_A offset) and queues its duty cycles.
-pub async fn seed_aerated_twin(state: &crate::server::AppState, tenant: &Tenant) -> Result<(), StoreError> {
+pub async fn seed_aerated_twin(state: &crate::http::AppState, tenant: &Tenant) -> Result<(), StoreError> {
     let asset = state
         .store
         .create_asset(&tenant.id, &NewAsset::new("cmm-lift", SERIAL, "2025-11-03"))

@@ -12,13 +12,12 @@ use hydrotwin_core::twin::calibration::{
     CalibrationError, CalibrationOptions, calibrate_observed, stress_scale_uncertainty,
 };
 
-use super::calibration_report::CalibrationReport;
-use super::versions::{asset_versions, version_format};
-use crate::jobs::{Progress, keep_lease, report_progress};
+use super::job_lease::{Progress, keep_lease, report_progress};
 use crate::store::{
     CalibrationJob, JobTable, Lease, NewMachineVersion, Store, VersionOrigin, add_machine_version_in,
     finish_calibration_in, renew_in, requeue_runs_from_in, set_calibration_uncertainty_in, version_for,
 };
+use crate::twin::{CalibrationReport, asset_versions, version_format};
 
 /// How a claimed calibration ended for this worker.
 #[derive(Clone, Debug, PartialEq)]
