@@ -6,7 +6,7 @@
 //! all in one transaction, with the uncertainty the estimates leave in each
 //! hot spot's stresses (the life band's u_cal).
 
-use hydrotwin_core::machine::{Format, MachineDescription};
+use hydrotwin_core::machine::{Format, MachineDescription, MachineError};
 use hydrotwin_core::twin::CancelFlag;
 use hydrotwin_core::twin::calibration::{
     CalibrationError, CalibrationOptions, calibrate_observed, stress_scale_uncertainty,
@@ -14,10 +14,46 @@ use hydrotwin_core::twin::calibration::{
 
 use super::job_lease::{Progress, keep_lease, report_progress};
 use crate::store::{
-    CalibrationJob, JobTable, Lease, NewMachineVersion, Store, VersionOrigin, add_machine_version_in,
+    CalibrationJob, JobTable, Lease, NewMachineVersion, Store, StoreError, VersionOrigin, add_machine_version_in,
     finish_calibration_in, renew_in, requeue_runs_from_in, set_calibration_uncertainty_in, version_for,
 };
-use crate::twin::{CalibrationReport, asset_versions, version_format};
+use crate::twin::{CalibrationReport, TwinError, asset_versions, version_format};
+
+/// Why a calibration job failed; its text is the reason the job is marked
+/// failed with.
+#[derive(Debug, thiserror::Error)]
+enum Failure {
+    #[error(transparent)]
+    Store(#[from] StoreError),
+    /// A transaction could not be begun or ended.
+    #[error(transparent)]
+    Database(#[from] sqlx::Error),
+    /// The job or its asset was removed meanwhile.
+    #[error("the {0} vanished")]
+    Vanished(&'static str),
+    #[error("duty cycle {duty} is not a duty cycle of asset {asset}")]
+    NotOfAsset { duty: String, asset: String },
+    #[error("no duty cycles to calibrate against")]
+    NoDutyCycles,
+    #[error(transparent)]
+    Versions(#[from] TwinError),
+    #[error("asset {asset} has no machine version")]
+    NoMachineVersion { asset: String },
+    /// The machine version calibrated from does not parse.
+    #[error("machine {machine} version {version}: {source}")]
+    Machine {
+        machine: String,
+        version: i64,
+        source: Box<MachineError>,
+    },
+    #[error("calibration: {0}")]
+    Calibration(Box<CalibrationError>),
+    /// The blocking task of the calibration panicked or was cancelled.
+    #[error("the calibration stopped unexpectedly: {0}")]
+    Stopped(tokio::task::JoinError),
+    #[error(transparent)]
+    Report(#[from] serde_json::Error),
+}
 
 /// How a claimed calibration ended for this worker.
 #[derive(Clone, Debug, PartialEq)]
@@ -38,12 +74,15 @@ pub async fn execute_calibration(store: &Store, id: &str, lease: &Lease, cancel:
     match outcome {
         Ok(Some((version, requeued_runs))) => CalibrationOutcome::Done { version, requeued_runs },
         Ok(None) => CalibrationOutcome::Stopped,
-        Err(reason) => match store.fail_job(JobTable::Calibrations, id, &lease.worker, &reason).await {
-            Ok(true) => CalibrationOutcome::Failed(reason),
+        Err(failure) => match store
+            .fail_job(JobTable::Calibrations, id, &lease.worker, &failure.to_string())
+            .await
+        {
+            Ok(true) => CalibrationOutcome::Failed(failure.to_string()),
             Ok(false) => CalibrationOutcome::Stopped,
             Err(e) => {
                 tracing::error!(calibration = id, error = %e, "cannot mark the calibration failed");
-                CalibrationOutcome::Failed(reason)
+                CalibrationOutcome::Failed(failure.to_string())
             }
         },
     }
@@ -55,46 +94,46 @@ async fn calibrate_and_store(
     id: &str,
     lease: &Lease,
     cancel: &CancelFlag,
-) -> Result<Option<(i64, u64)>, String> {
-    let db = |e: crate::store::StoreError| e.to_string();
+) -> Result<Option<(i64, u64)>, Failure> {
     let job: CalibrationJob = store
         .calibration_by_id(id)
-        .await
-        .map_err(db)?
-        .ok_or("the calibration vanished")?;
+        .await?
+        .ok_or(Failure::Vanished("calibration"))?;
     let (tenant, asset) = store
         .asset_by_id(&job.asset_id)
-        .await
-        .map_err(db)?
-        .ok_or("the asset vanished")?;
+        .await?
+        .ok_or(Failure::Vanished("asset"))?;
     let mut duties = Vec::new();
     for duty_id in &job.duty_cycle_ids {
         let duty = store
             .duty_cycle(duty_id)
-            .await
-            .map_err(db)?
+            .await?
             .filter(|d| d.asset_id == asset.id)
-            .ok_or_else(|| format!("duty cycle {duty_id} is not a duty cycle of asset {}", asset.id))?;
+            .ok_or_else(|| Failure::NotOfAsset {
+                duty: duty_id.clone(),
+                asset: asset.id.clone(),
+            })?;
         duties.push(duty);
     }
     let (Some(first), Some(last)) = (
         duties.iter().map(|d| d.start_s).reduce(f64::min),
         duties.iter().map(|d| d.start_s).reduce(f64::max),
     ) else {
-        return Err("no duty cycles to calibrate against".into());
+        return Err(Failure::NoDutyCycles);
     };
-    let versions = asset_versions(store, &tenant, &asset)
-        .await
-        .map_err(|e| e.to_string())?;
+    let versions = asset_versions(store, &tenant, &asset).await?;
     let base = version_for(&versions, last)
-        .ok_or_else(|| format!("asset {} has no machine version", asset.id))?
+        .ok_or_else(|| Failure::NoMachineVersion {
+            asset: asset.id.clone(),
+        })?
         .clone();
-    store
-        .set_calibration_base(id, &lease.worker, base.version)
-        .await
-        .map_err(db)?;
-    let description = MachineDescription::parse(&base.text, version_format(&base))
-        .map_err(|e| format!("machine {} version {}: {e}", base.machine, base.version))?;
+    store.set_calibration_base(id, &lease.worker, base.version).await?;
+    let description =
+        MachineDescription::parse(&base.text, version_format(&base)).map_err(|source| Failure::Machine {
+            machine: base.machine.clone(),
+            version: base.version,
+            source: Box::new(source),
+        })?;
 
     let progress = Progress::default();
     let reporter = report_progress(store, JobTable::Calibrations, id, &lease.worker, &progress);
@@ -119,19 +158,18 @@ async fn calibrate_and_store(
     })
     .await;
     reporter.abort();
-    let (calibration, uncertainty) = match result {
-        Ok(Ok(c)) => c,
-        Ok(Err(CalibrationError::Cancelled)) => return Ok(None),
-        Ok(Err(e)) => return Err(format!("calibration: {e}")),
-        Err(join) => return Err(format!("the calibration stopped unexpectedly: {join}")),
+    let (calibration, uncertainty) = match result.map_err(Failure::Stopped)? {
+        Ok(c) => c,
+        Err(CalibrationError::Cancelled) => return Ok(None),
+        Err(e) => return Err(Failure::Calibration(Box::new(e))),
     };
     let mut report = CalibrationReport::of(&calibration);
     report.stress_scale_uncertainty = uncertainty.iter().cloned().collect();
-    let report = serde_json::to_value(report).map_err(|e| e.to_string())?;
+    let report = serde_json::to_value(report)?;
     let text = calibration.description.to_text(Format::Toml);
 
-    let mut tx = store.pool().begin().await.map_err(|e| e.to_string())?;
-    if !renew_in(&mut tx, JobTable::Calibrations, id, lease).await.map_err(db)? {
+    let mut tx = store.pool().begin().await?;
+    if !renew_in(&mut tx, JobTable::Calibrations, id, lease).await? {
         return Ok(None);
     }
     let version = add_machine_version_in(
@@ -146,23 +184,15 @@ async fn calibrate_and_store(
             text: &text,
         },
     )
-    .await
-    .map_err(db)?;
-    let requeued = requeue_runs_from_in(&mut tx, &asset.id, Some(first))
-        .await
-        .map_err(db)?;
+    .await?;
+    let requeued = requeue_runs_from_in(&mut tx, &asset.id, Some(first)).await?;
     for (hot_spot, u) in &uncertainty {
-        set_calibration_uncertainty_in(&mut tx, &asset.id, hot_spot, *u)
-            .await
-            .map_err(db)?;
+        set_calibration_uncertainty_in(&mut tx, &asset.id, hot_spot, *u).await?;
     }
-    if !finish_calibration_in(&mut tx, id, &lease.worker, &report, version)
-        .await
-        .map_err(db)?
-    {
+    if !finish_calibration_in(&mut tx, id, &lease.worker, &report, version).await? {
         return Ok(None);
     }
-    tx.commit().await.map_err(|e| e.to_string())?;
+    tx.commit().await?;
     tracing::info!(calibration = id, asset = %asset.id, version, requeued, "calibration done");
     Ok(Some((version, requeued)))
 }
