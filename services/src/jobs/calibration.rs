@@ -6,18 +6,19 @@
 //! all in one transaction, with the uncertainty the estimates leave in each
 //! hot spot's stresses (the life band's u_cal).
 
-use hydrotwin_core::machine::{Format, MachineDescription, MachineError};
+use hydrotwin_core::machine::{Format, MachineDescription};
 use hydrotwin_core::twin::CancelFlag;
 use hydrotwin_core::twin::calibration::{
     CalibrationError, CalibrationOptions, calibrate_observed, stress_scale_uncertainty,
 };
 
 use super::job_lease::{Progress, keep_lease, report_progress};
+use super::machine_version::{VersionError, version_at};
 use crate::store::{
     CalibrationJob, JobTable, Lease, NewMachineVersion, Store, StoreError, VersionOrigin, add_machine_version_in,
-    finish_calibration_in, renew_in, requeue_runs_from_in, set_calibration_uncertainty_in, version_for,
+    finish_calibration_in, renew_in, requeue_runs_from_in, set_calibration_uncertainty_in,
 };
-use crate::twin::{CalibrationReport, TwinError, asset_versions, version_format};
+use crate::twin::{CalibrationReport, version_format};
 
 /// Why a calibration job failed; its text is the reason the job is marked
 /// failed with.
@@ -35,17 +36,9 @@ enum Failure {
     NotOfAsset { duty: String, asset: String },
     #[error("no duty cycles to calibrate against")]
     NoDutyCycles,
+    /// The machine version to calibrate from.
     #[error(transparent)]
-    Versions(#[from] TwinError),
-    #[error("asset {asset} has no machine version")]
-    NoMachineVersion { asset: String },
-    /// The machine version calibrated from does not parse.
-    #[error("machine {machine} version {version}: {source}")]
-    Machine {
-        machine: String,
-        version: i64,
-        source: Box<MachineError>,
-    },
+    Version(#[from] VersionError),
     #[error("calibration: {0}")]
     Calibration(Box<CalibrationError>),
     /// The blocking task of the calibration panicked or was cancelled.
@@ -121,19 +114,10 @@ async fn calibrate_and_store(
     ) else {
         return Err(Failure::NoDutyCycles);
     };
-    let versions = asset_versions(store, &tenant, &asset).await?;
-    let base = version_for(&versions, last)
-        .ok_or_else(|| Failure::NoMachineVersion {
-            asset: asset.id.clone(),
-        })?
-        .clone();
+    let base = version_at(store, &tenant, &asset, last).await?;
     store.set_calibration_base(id, &lease.worker, base.version).await?;
-    let description =
-        MachineDescription::parse(&base.text, version_format(&base)).map_err(|source| Failure::Machine {
-            machine: base.machine.clone(),
-            version: base.version,
-            source: Box::new(source),
-        })?;
+    let description = MachineDescription::parse(&base.text, version_format(&base))
+        .map_err(|source| VersionError::of(&base, source))?;
 
     let progress = Progress::default();
     let reporter = report_progress(store, JobTable::Calibrations, id, &lease.worker, &progress);

@@ -5,17 +5,18 @@
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use hydrotwin_core::machine::{Machine, MachineError};
+use hydrotwin_core::machine::Machine;
 use hydrotwin_core::twin::{self, CancelFlag, DutyCycle, RunError, RunOptions, RunOutput};
 use tokio::task::JoinError;
 
 use super::fatigue::{CountError, Finished, count_and_finish};
 use super::job_lease::{Progress, keep_lease, report_progress};
+use super::machine_version::{VersionError, version_at};
 use super::run_artifacts::{RunArtifacts, RunIdentity};
 use crate::domain::series_names::{TIME_S, hot_spot_stress};
 use crate::domain::{RunSummary, SummaryError, today};
 use crate::store::{Asset, JobTable, Lease, Store, StoreError, version_for};
-use crate::twin::{TwinError, asset_versions, recalibrate_if_degraded, version_format};
+use crate::twin::{recalibrate_if_degraded, version_format};
 
 /// Limits of one run.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -156,17 +157,9 @@ enum Failure {
     /// The run, its duty cycle or its asset was removed meanwhile.
     #[error("the {0} vanished")]
     Vanished(&'static str),
+    /// The machine version the run is of.
     #[error(transparent)]
-    Versions(#[from] TwinError),
-    #[error("asset {asset} has no machine version")]
-    NoMachineVersion { asset: String },
-    /// The machine version the run is of does not build.
-    #[error("machine {machine} version {version}: {source}")]
-    Machine {
-        machine: String,
-        version: i64,
-        source: Box<MachineError>,
-    },
+    Version(#[from] VersionError),
     #[error(transparent)]
     Simulation(Box<RunError>),
     /// A blocking task of the run (`what`) panicked or was cancelled.
@@ -207,12 +200,7 @@ async fn simulate_and_store(
         .asset_by_id(&run.asset_id)
         .await?
         .ok_or(Failure::Vanished("asset"))?;
-    let versions = asset_versions(store, &tenant, &asset).await?;
-    let version = version_for(&versions, duty.start_s)
-        .ok_or_else(|| Failure::NoMachineVersion {
-            asset: asset.id.clone(),
-        })?
-        .clone();
+    let version = version_at(store, &tenant, &asset, duty.start_s).await?;
     if !store
         .set_run_machine_version(run_id, &lease.worker, version.version)
         .await?
@@ -240,12 +228,8 @@ async fn simulate_and_store(
         ..RunOptions::default()
     };
     let simulation = tokio::task::spawn_blocking(move || -> Result<Simulation, Failure> {
-        let mut machine =
-            Machine::from_text(&version.text, version_format(&version)).map_err(|source| Failure::Machine {
-                machine: version.machine.clone(),
-                version: version.version,
-                source: Box::new(source),
-            })?;
+        let mut machine = Machine::from_text(&version.text, version_format(&version))
+            .map_err(|source| VersionError::of(&version, source))?;
         let output = match twin::run(&mut machine, Some(&duty.duty), &options, &mut |p| {
             fraction.set(p.fraction());
         }) {

@@ -8,6 +8,7 @@ mod calibration;
 mod execute;
 mod fatigue;
 mod job_lease;
+mod machine_version;
 mod run_artifacts;
 #[cfg(test)]
 mod tests_count_lock;
