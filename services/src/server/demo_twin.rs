@@ -5,8 +5,8 @@
 //! offset by itself, and the runs are simulated again with the calibrated
 //! version: the dashboard's twin section shows it happen.
 
-use crate::api::upload::parse_csv;
 use crate::store::{NewAsset, RecalibrationPolicy, StoreError, Tenant};
+use crate::telemetry::parse_csv;
 use crate::twin::{DEFAULT_FIT_RATIO, follow_machine_file};
 
 const AERATED: [&str; 2] = [
@@ -19,21 +19,10 @@ pub const SERIAL: &str = "DEMO-AIR";
 
 /// Creates the asset, its policy (both duty cycles, bulk modulus and the
 /// p_A offset) and queues its duty cycles.
-pub async fn seed_aerated_twin(state: &crate::server::AppState, tenant: &Tenant) -> Result<(), StoreError> {
+pub async fn seed_aerated_twin(state: &crate::http::AppState, tenant: &Tenant) -> Result<(), StoreError> {
     let asset = state
         .store
-        .create_asset(
-            &tenant.id,
-            &NewAsset {
-                machine: "cmm-lift".into(),
-                serial: SERIAL.into(),
-                commissioned: "2025-11-03".into(),
-                prior_damage: 0.0,
-                allowed_damage: 1.0,
-                hours_per_day: 8.0,
-                recording_method: None,
-            },
-        )
+        .create_asset(&tenant.id, &NewAsset::new("cmm-lift", SERIAL, "2025-11-03"))
         .await?;
     follow_machine_file(&state.store, &tenant.id, &asset)
         .await
