@@ -10,11 +10,12 @@
 //! (baseline, same process). Target (issue "The twin follows the real
 //! machine", 2 of 2): under 20 plain-run equivalents of wall time.
 //!
-//! Measured (release, the 2 shared cores also running two other builds):
-//! worn case 13.0 plain-run equivalents (33.3 s against a plain run of
-//! 2.56 s; 5 iterations, 6 runs). Aerated case 27.8 in the same run (64.7 s
-//! against 2.32 s; 5 iterations, 8 runs), 19.9 in a single quieter
-//! measurement (30.2 s against 1.51 s). Before the trust-region damping,
+//! Measured (release, the 2 cores otherwise idle): worn case 13.2
+//! plain-run equivalents (19.1 s against a plain run of 1.45 s; 5
+//! iterations, 6 runs), aerated case 19.8 (23.0 s against 1.16 s; 5
+//! iterations, 8 runs). With two other builds on the cores: 13.0 and 27.8
+//! (64.7 s against 2.32 s: the plain run and the calibration meet different
+//! loads). Before the trust-region damping,
 //! the air fraction's start at 0.1 % and the dormant sensitivities, the
 //! aerated case took 73.7 (11 iterations, 21 runs, half of them rejected
 //! trials, six iterations creeping up from zero air) and the worn case 12.4.
