@@ -727,26 +727,16 @@ fn neutral_basis(balanced: &Balanced, count: usize, shift: f64) -> Vec<DVector<f
 /// most, mapped back through the balancing and measured against each
 /// unknown's scale; a displacement and its rate count as one unknown.
 fn carriers(model: &Model, space: &StateSpace, balanced: &Balanced, x: &DVector<f64>) -> Vec<String> {
-    let specs = model.unknowns.specs();
     let ns = space.second_order.len();
-    let mut weight: Vec<(f64, usize)> = Vec::with_capacity(ns + space.first_order.len());
-    for (k, &i) in space.second_order.iter().enumerate() {
+    let second = space.second_order.iter().enumerate().map(|(k, &i)| {
         let moved = (x[k] * balanced.scale[k])
             .abs()
             .max((x[ns + k] * balanced.scale[ns + k]).abs());
-        weight.push((moved / specs[i].scale, i));
-    }
-    for (k, &i) in space.first_order.iter().enumerate() {
-        weight.push(((x[2 * ns + k] * balanced.scale[2 * ns + k]).abs() / specs[i].scale, i));
-    }
-    weight.sort_by(|a, b| b.0.total_cmp(&a.0));
-    let largest = weight.first().map_or(0.0, |w| w.0);
-    weight
-        .iter()
-        .take(CARRIERS)
-        .filter(|w| w.0 >= 0.1 * largest)
-        .map(|w| specs[w.1].name.clone())
-        .collect()
+        (i, moved)
+    });
+    let first =
+        (space.first_order.iter().enumerate()).map(|(k, &i)| (i, (x[2 * ns + k] * balanced.scale[2 * ns + k]).abs()));
+    named_carriers(model, second.chain(first))
 }
 
 #[cfg(test)]
